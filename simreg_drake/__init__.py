@@ -1,0 +1,1 @@
+"""Simulated-regulator biped control (Sugihara, ICRA 2008) in Drake."""

@@ -1,0 +1,107 @@
+"""Command line: ``simreg-drake walk`` and ``simreg-drake config``."""
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+from .config import READINGS, WalkConfig, dump_config, load_config
+from .errors import SimregError
+
+EXIT_USAGE = 2
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # argparse's own errors also exit 2, without a traceback
+        self.print_usage(sys.stderr)
+        self.exit(EXIT_USAGE, f"{self.prog}: error: {message}\n")
+
+
+def _float(name):
+    def parse(text):
+        try:
+            v = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be a number, got {text!r}") from None
+        if not math.isfinite(v):
+            raise argparse.ArgumentTypeError(f"{name} must be finite, got {text!r}")
+        return v
+    return parse
+
+
+def _int(name):
+    def parse(text):
+        try:
+            return int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be an integer, got {text!r}") from None
+    return parse
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="simreg-drake", description=(
+        "Simulated-regulator biped walking (Sugihara, ICRA 2008) as a Drake Diagram."))
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    w = sub.add_parser("walk", help="run the paper's walk headless and write its results")
+    w.add_argument("--config", metavar="FILE.yaml", help="configuration (see `simreg-drake config`)")
+    w.add_argument("--model", choices=("pendulum",), default="pendulum",
+                   help="plant: the paper's inverted pendulum (default)")
+    w.add_argument("--steps", type=_int("--steps"), help="number of steps (default 6)")
+    w.add_argument("--stride", type=_float("--stride"), metavar="S", help="stride s in metres (default 0.3)")
+    w.add_argument("--reading", choices=READINGS, help="method reading (default modified; see README)")
+    w.add_argument("--duration", type=_float("--duration"), default=5.0, metavar="T",
+                   help="simulated time in seconds (default 5)")
+    w.add_argument("--out", default="out", metavar="DIR", help="output folder (default out)")
+    w.add_argument("--no-figures", action="store_true", help="skip fig10.png / fig11.png")
+    sub.add_parser("config", help="print the default configuration as YAML")
+    return p
+
+
+def _config_from_args(args) -> WalkConfig:
+    cfg = load_config(args.config) if args.config else WalkConfig()
+    overrides = {}
+    if args.steps is not None:
+        overrides["steps"] = args.steps
+    if args.stride is not None:
+        overrides["stride_m"] = args.stride
+    if args.reading is not None:
+        overrides["reading"] = args.reading
+    return cfg.with_overrides(**overrides)
+
+
+def cmd_walk(args) -> int:
+    from .walk import run_walk, terminal_progress, write_outputs
+    cfg = _config_from_args(args)
+    if args.duration <= 0:
+        raise SimregError(f"--duration: must be > 0 s, got {args.duration}")
+    out = Path(args.out)
+    result = run_walk(cfg, args.duration, progress=terminal_progress(args.duration))
+    summary = write_outputs(result, out, figures=not args.no_figures)
+    print(json.dumps(summary, indent=2))
+    print(f"wrote {out}/events.csv, trajectory.csv, summary.json"
+          + ("" if args.no_figures else ", fig10.png, fig11.png"), file=sys.stderr)
+    return 1 if summary["fell"] else 0
+
+
+def cmd_config(args) -> int:
+    sys.stdout.write(dump_config(WalkConfig()))
+    return 0
+
+
+def main(argv=None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        if args.command == "walk":
+            return cmd_walk(args)
+        return cmd_config(args)
+    except SimregError as e:
+        print(f"simreg-drake: error: {e}", file=sys.stderr)
+        return EXIT_USAGE
+    except KeyboardInterrupt:
+        print("simreg-drake: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,185 @@
+"""Typed configuration of the walking diagram.
+
+Every parameter of the controller and of the pendulum plant lives in
+:class:`WalkConfig`, a dataclass that Drake's ``yaml_load_typed`` reads and
+``yaml_dump_typed`` writes.  The defaults are the values of section IV of the
+paper (Sugihara, ICRA 2008).  Units are in the field names: ``_m`` metres,
+``_s`` seconds, ``_kg`` kilograms, ``_mps`` metres per second, poles in 1/s.
+
+World frame: x forward, y to the left, z up, ground at z = 0.
+"""
+
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
+
+from .errors import ConfigError
+
+#: ``reading`` values.  ``literal`` is the paper as printed (lateral reference on
+#: the pivot foot, jumping at touchdown; after the last step the reference goes
+#: straight to the feet midpoint).  ``modified`` is the smallest change that
+#: walks at every stride from 0.1 to 0.3 m (see README, "Readings").
+READINGS = ("modified", "literal")
+FEET = ("left", "right")
+
+
+@dataclass
+class WalkConfig:
+    """All parameters of the simulated-regulator walk (section IV defaults)."""
+
+    # --- inverted pendulum (eq. 1-3 with constant height) ---
+    gravity_mps2: float = 9.8
+    com_height_m: float = 0.27
+    """Pendulum length: COM height above the ground (eq. 3, z - z_Z)."""
+    mass_kg: float = 5.53
+    """Mass at the pendulum tip (mighty's).  Only external forces see it."""
+
+    # --- simulated regulator (eq. 4-5), poles in 1/s ---
+    poles_x: list[float] = field(default_factory=lambda: [-3.0, -6.0, -10.0])
+    poles_y: list[float] = field(default_factory=lambda: [-2.5, -25.0, -30.0])
+
+    # --- foot planner (eq. 6-8) ---
+    lambda_x: float = 2.0
+    lambda_y: float = 3.0
+    a_m2: float = 0.001
+    """Eq. (8) smoothing constant (m^2): sqrt(a) is the corner's rounding."""
+    inner_boundary_offset_m: float = 0.07
+    """Eq. (8) y-bar: inner boundary of the swing foot = pivot y +- this."""
+
+    # --- swing foot (eq. 9-10) and the foot-target filter ---
+    swing_height_m: float = 0.01
+    filter_tau_s: float = 0.02
+    """Time constant of the 1/(tau s + 1)^2 filter on the foot targets."""
+
+    # --- goal-state transition (eq. 11) ---
+    r: float = 0.9
+    stride_m: float = 0.3
+    steps: int = 6
+    first_swing_foot: str = "right"
+    reading: str = "modified"
+    settle_speed_mps: float = 0.05
+    """``modified`` reading only: after the last step the reference moves to
+    the feet midpoint once the COM is slower than this."""
+
+    # --- sole and initial stance ---
+    sole_toe_m: float = 0.055
+    sole_heel_m: float = 0.04
+    sole_side_m: float = 0.035
+    foot_y_m: float = 0.045
+    """Initial feet at (0, +foot_y) left and (0, -foot_y) right."""
+    initial_com_m: list[float] = field(default_factory=lambda: [0.0, 0.0])
+
+    # --- sampling ---
+    control_period_s: float = 0.001
+    """Period of every discrete controller block (1 kHz)."""
+
+    @property
+    def omega(self) -> float:
+        """sqrt(g / z) in 1/s (eq. 3 with z constant and zdd = 0)."""
+        return math.sqrt(self.gravity_mps2 / self.com_height_m)
+
+    def validate(self) -> "WalkConfig":
+        """Raises ConfigError naming the first field out of its range."""
+        _positive(self, "gravity_mps2")
+        _positive(self, "com_height_m")
+        _positive(self, "mass_kg")
+        for name in ("poles_x", "poles_y"):
+            poles = getattr(self, name)
+            if len(poles) != 3:
+                raise ConfigError(f"{name}: needs exactly 3 poles (1/s), got {len(poles)}")
+            for p in poles:
+                if not _finite(p) or p >= 0:
+                    raise ConfigError(f"{name}: every pole must be real and negative (1/s), got {p}")
+            if len(set(poles)) != 3:
+                raise ConfigError(f"{name}: poles must be distinct, got {list(poles)}")
+        for name in ("lambda_x", "lambda_y"):
+            v = getattr(self, name)
+            if not _finite(v) or v <= 1.0:
+                raise ConfigError(f"{name}: must be > 1 (eq. 6), got {v}")
+        _positive(self, "a_m2")
+        _positive(self, "inner_boundary_offset_m")
+        v = self.swing_height_m
+        if not _finite(v) or v < 0:
+            raise ConfigError(f"swing_height_m: must be >= 0 m, got {v}")
+        _positive(self, "filter_tau_s")
+        if not _finite(self.r) or not 0.0 < self.r < 1.0:
+            raise ConfigError(f"r: must be in (0, 1) (eq. 11), got {self.r}")
+        if not _finite(self.stride_m) or self.stride_m < 0:
+            raise ConfigError(f"stride_m: must be >= 0 m, got {self.stride_m}")
+        if isinstance(self.steps, bool) or not isinstance(self.steps, int) or self.steps < 0:
+            raise ConfigError(f"steps: must be an integer >= 0, got {self.steps!r}")
+        if self.first_swing_foot not in FEET:
+            raise ConfigError(f"first_swing_foot: must be one of {FEET}, got {self.first_swing_foot!r}")
+        if self.reading not in READINGS:
+            raise ConfigError(f"reading: must be one of {READINGS}, got {self.reading!r}")
+        _positive(self, "settle_speed_mps")
+        for name in ("sole_toe_m", "sole_heel_m", "sole_side_m"):
+            _positive(self, name)
+        _positive(self, "foot_y_m")
+        if self.foot_y_m <= self.sole_side_m:
+            raise ConfigError(
+                f"foot_y_m: must be > sole_side_m = {self.sole_side_m} m so the soles do not "
+                f"overlap, got {self.foot_y_m}")
+        if len(self.initial_com_m) != 2 or not all(_finite(v) for v in self.initial_com_m):
+            raise ConfigError(f"initial_com_m: needs 2 finite values (x, y) in m, got {self.initial_com_m}")
+        v = self.control_period_s
+        if not _finite(v) or not 0.0 < v <= 0.01:
+            raise ConfigError(f"control_period_s: must be in (0, 0.01] s, got {v}")
+        return self
+
+    def with_overrides(self, **kwargs) -> "WalkConfig":
+        """A validated copy with the given fields replaced."""
+        unknown = set(kwargs) - {f.name for f in dataclasses.fields(self)}
+        if unknown:
+            raise ConfigError(f"unknown configuration field(s): {sorted(unknown)}")
+        return dataclasses.replace(self, **kwargs).validate()
+
+
+def _finite(v) -> bool:
+    try:
+        return math.isfinite(float(v))
+    except (TypeError, ValueError):
+        return False
+
+
+def _positive(cfg, name):
+    v = getattr(cfg, name)
+    if not _finite(v) or v <= 0:
+        raise ConfigError(f"{name}: must be > 0, got {v}")
+
+
+def load_config(path: str | Path) -> WalkConfig:
+    """Reads a YAML file written by :func:`dump_config` (any subset of fields).
+
+    Raises ConfigError if the file is missing, unreadable, malformed, has an
+    unknown key or a value out of range.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise ConfigError(f"config file not found: {path}")
+    try:
+        text = path.read_text()
+    except OSError as e:
+        raise ConfigError(f"config file {path} cannot be read: {e.strerror}") from None
+    return load_config_text(text, source=str(path))
+
+
+def load_config_text(text: str, source: str = "<string>") -> WalkConfig:
+    """Parses YAML text into a validated WalkConfig (see :func:`load_config`)."""
+    if not text.strip():
+        return WalkConfig().validate()
+    try:
+        cfg = yaml_load_typed(schema=WalkConfig, data=text)
+    except Exception as e:  # Drake raises RuntimeError/TypeError with a message
+        msg = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
+        raise ConfigError(f"config {source}: {msg}") from None
+    return cfg.validate()
+
+
+def dump_config(cfg: WalkConfig) -> str:
+    """The YAML text of cfg, readable back by :func:`load_config_text`."""
+    return yaml_dump_typed(cfg)

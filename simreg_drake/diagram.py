@@ -1,0 +1,126 @@
+"""The walking Diagram of the paper's Fig. 8 on the inverted-pendulum plant."""
+
+from dataclasses import dataclass
+
+from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.primitives import VectorLogSink, ZeroOrderHold
+
+from .config import WalkConfig
+from .foot_planner import FootPlanner
+from .gait_transition import GaitTransition
+from .ip_observer import IpObserver
+from .low_pass_filter import FootTargetFilter
+from .pendulum_plant import InvertedPendulumPlant
+from .simulated_regulator import SimulatedRegulator
+from .swing_foot import SwingFootTrajectory
+from .zmp_saturator import ZmpSaturator
+
+#: Ports logged every control tick by :func:`build_walking_diagram`, as
+#: (log name, system name, output port name).
+LOGGED_PORTS = (
+    ("reference_com", "gait_transition", "reference_com"),
+    ("com_state", "plant", "com_state"),
+    ("simulated_zmp", "simulated_regulator", "simulated_zmp"),
+    ("desired_zmp", "zmp_saturator", "desired_zmp"),
+    ("foot_targets", "foot_target_hold", None),
+    ("foot_positions", "swing_foot", "foot_positions"),
+    ("gait_state", "gait_transition", "gait_state"),
+    ("support", "gait_transition", "support"),
+    ("desired_com_state", "ip_observer", "desired_com_state"),
+)
+
+
+@dataclass
+class WalkingDiagram:
+    """A built walking diagram and handles to its named systems and loggers."""
+
+    diagram: Diagram
+    config: WalkConfig
+    loggers: dict
+
+    def system(self, name: str):
+        """The subsystem called ``name`` (see the README's system list)."""
+        return self.diagram.GetSubsystemByName(name)
+
+    def initialize(self, context) -> None:
+        """Puts the foot-target hold and filters at rest on the initial feet (their default is 0)."""
+        c = self.config
+        feet = [0.0, c.foot_y_m, 0.0, -c.foot_y_m]
+        f = self.system("foot_filter")
+        f.set_steady_output(self.diagram.GetMutableSubsystemContext(f, context), feet)
+        hold = self.system("foot_target_hold")
+        self.diagram.GetMutableSubsystemContext(hold, context).SetDiscreteState(feet)
+
+
+def add_walking_controller(builder: DiagramBuilder, config: WalkConfig, com_state_port, zmp_input_port):
+    """Adds the controller blocks of Fig. 8 and wires them to a plant's ports.
+
+    ``com_state_port`` is an output [x, y, xdot, ydot] of the measured COM;
+    ``zmp_input_port`` the plant input that realises the desired ZMP (or
+    None).  Returns a dict of the added systems by name.
+    """
+    config.validate()
+    s = {}
+    s["simulated_regulator"] = builder.AddNamedSystem("simulated_regulator", SimulatedRegulator(config))
+    s["zmp_saturator"] = builder.AddNamedSystem("zmp_saturator", ZmpSaturator(config))
+    s["gait_transition"] = builder.AddNamedSystem("gait_transition", GaitTransition(config))
+    s["foot_planner"] = builder.AddNamedSystem("foot_planner", FootPlanner(config))
+    # The planner's output is sampled like every other controller signal, so
+    # the continuous filters see a piecewise-constant input.
+    s["foot_target_hold"] = builder.AddNamedSystem(
+        "foot_target_hold", ZeroOrderHold(config.control_period_s, 4))
+    s["foot_filter"] = builder.AddNamedSystem("foot_filter", FootTargetFilter(config.filter_tau_s, 4))
+    s["swing_foot"] = builder.AddNamedSystem("swing_foot", SwingFootTrajectory(config))
+    s["ip_observer"] = builder.AddNamedSystem("ip_observer", IpObserver(config))
+
+    reg, sat, gait = s["simulated_regulator"], s["zmp_saturator"], s["gait_transition"]
+    plan, hold, filt, swing, obs = (s[n] for n in ("foot_planner", "foot_target_hold", "foot_filter",
+                                                   "swing_foot", "ip_observer"))
+    for port in (reg.com_state_input, gait.com_state_input, plan.com_state_input, obs.com_state_input):
+        builder.Connect(com_state_port, port)
+    builder.Connect(gait.reference_com_output, reg.reference_com_input)
+    builder.Connect(gait.touchdown_output, reg.touchdown_input)
+    builder.Connect(gait.support_output, sat.support_input)
+    builder.Connect(reg.simulated_zmp_output, sat.simulated_zmp_input)
+    builder.Connect(reg.simulated_zmp_output, plan.simulated_zmp_input)
+    for port in (reg.desired_zmp_input, gait.desired_zmp_input, plan.desired_zmp_input, obs.desired_zmp_input):
+        builder.Connect(sat.desired_zmp_output, port)
+    if zmp_input_port is not None:
+        builder.Connect(sat.desired_zmp_output, zmp_input_port)
+    builder.Connect(gait.gait_state_output, plan.gait_state_input)
+    builder.Connect(gait.gait_state_output, swing.gait_state_input)
+    builder.Connect(plan.foot_targets_output, hold.get_input_port())
+    builder.Connect(hold.get_output_port(), filt.foot_targets_input)
+    for port in (gait.filtered_foot_positions_input, plan.filtered_foot_positions_input,
+                 swing.filtered_foot_positions_input):
+        builder.Connect(filt.filtered_foot_positions_output, port)
+    return s
+
+
+def build_walking_diagram(config: WalkConfig, meshcat=None, log_period_s: float | None = None) -> WalkingDiagram:
+    """The paper's controller (Fig. 8) driving the inverted pendulum of section IV.
+
+    Systems are named ``plant``, ``simulated_regulator``, ``zmp_saturator``,
+    ``gait_transition``, ``foot_planner``, ``foot_target_hold``,
+    ``foot_filter``, ``swing_foot`` and ``ip_observer``; each port of
+    :data:`LOGGED_PORTS` is logged every ``log_period_s`` (default: the
+    control period) into ``loggers[name]`` (Drake ``VectorLogSink``).
+    ``meshcat`` is accepted for a common factory signature; the pendulum
+    diagram draws nothing.
+    """
+    config.validate()
+    builder = DiagramBuilder()
+    plant = builder.AddNamedSystem("plant", InvertedPendulumPlant(config))
+    systems = add_walking_controller(builder, config, plant.com_state_output, plant.zmp_input)
+    systems["plant"] = plant
+    period = config.control_period_s if log_period_s is None else log_period_s
+    loggers = {}
+    for log_name, sys_name, port_name in LOGGED_PORTS:
+        sys = systems[sys_name]
+        port = sys.get_output_port() if port_name is None else sys.GetOutputPort(port_name)
+        sink = builder.AddNamedSystem(f"log_{log_name}", VectorLogSink(port.size(), period))
+        builder.Connect(port, sink.get_input_port())
+        loggers[log_name] = sink
+    diagram = builder.Build()
+    diagram.set_name("simreg_walk_pendulum")
+    return WalkingDiagram(diagram=diagram, config=config, loggers=loggers)

@@ -1,0 +1,76 @@
+"""Foot location from the simulated ZMP (section II-B, eq. 6-8)."""
+
+import numpy as np
+from pydrake.systems.framework import LeafSystem
+
+from . import gait_state as gs
+from .config import WalkConfig
+from .kernels import iota, self_collision_transform, step_target
+
+
+def plan_kicking_foot(config: WalkConfig, com, zmp_sim, zmp_des, pivot_xy, foot_xy, kicking_left: bool):
+    """Desired horizontal position (x, y) of the kicking foot, eq. (6)-(8).
+
+    Per axis, when iota (eq. 7) < 0 the target is lambda * x~_Z +
+    (1 - lambda) * x_S (eq. 6), otherwise the foot's current position.  The
+    lateral target is then kept on the kicking foot's side of the inner
+    boundary y-bar = y_S +- inner_boundary_offset_m by eq. (8) (+ for the
+    left leg, - for the right).  Eq. (8) acts only when a lateral step is
+    commanded: applied to a held foot it would push it outward every tick.
+    """
+    x = step_target(config.lambda_x, zmp_sim[0], pivot_xy[0], foot_xy[0], iota(com[0], zmp_sim[0], zmp_des[0]))
+    iota_y = iota(com[1], zmp_sim[1], zmp_des[1])
+    if iota_y < 0.0:
+        sign = 1.0 if kicking_left else -1.0
+        y_prime = step_target(config.lambda_y, zmp_sim[1], pivot_xy[1], foot_xy[1], iota_y)
+        y_bar = pivot_xy[1] + sign * config.inner_boundary_offset_m
+        y = self_collision_transform(y_prime, y_bar, config.a_m2, sign)
+    else:
+        y = foot_xy[1]
+    return np.array([x, y])
+
+
+class FootPlanner(LeafSystem):
+    """Unfiltered desired foot positions d p_L, d p_R (m, world x/y), eq. (6)-(8).
+
+    Feet on the ground keep their standing position; the kicking foot in
+    single support goes where :func:`plan_kicking_foot` says.
+
+    .. pydrake_system::
+
+        name: FootPlanner
+        input_ports:
+        - com_state
+        - simulated_zmp
+        - desired_zmp
+        - gait_state
+        - filtered_foot_positions
+        output_ports:
+        - foot_targets
+    """
+
+    def __init__(self, config: WalkConfig):
+        super().__init__()
+        self._cfg = config.validate()
+        self.com_state_input = self.DeclareVectorInputPort("com_state", 4)
+        self.simulated_zmp_input = self.DeclareVectorInputPort("simulated_zmp", 2)
+        self.desired_zmp_input = self.DeclareVectorInputPort("desired_zmp", 2)
+        self.gait_state_input = self.DeclareVectorInputPort("gait_state", gs.SIZE)
+        self.filtered_foot_positions_input = self.DeclareVectorInputPort("filtered_foot_positions", 4)
+        self.foot_targets_output = self.DeclareVectorOutputPort(
+            "foot_targets", 4, self._calc_foot_targets,
+            prerequisites_of_calc={p.ticket() for p in (
+                self.com_state_input, self.simulated_zmp_input, self.desired_zmp_input,
+                self.gait_state_input, self.filtered_foot_positions_input)})
+
+    def _calc_foot_targets(self, context, output):
+        g = self.gait_state_input.Eval(context)
+        targets = g[gs.LEFT_X:gs.RIGHT_Y + 1].copy()
+        if gs.is_single(g):
+            k = gs.kicking(g)
+            feet = self.filtered_foot_positions_input.Eval(context)
+            targets[2 * k:2 * k + 2] = plan_kicking_foot(
+                self._cfg, self.com_state_input.Eval(context)[0:2], self.simulated_zmp_input.Eval(context),
+                self.desired_zmp_input.Eval(context), gs.foot_xy(g, gs.pivot(g)), feet[2 * k:2 * k + 2],
+                kicking_left=(k == gs.LEFT))
+        output.SetFromVector(targets)

@@ -1,0 +1,155 @@
+"""Coupled support-state / goal-state transition (section III, eq. 11)."""
+
+import numpy as np
+from pydrake.systems.framework import BasicVector, LeafSystem
+
+from . import gait_state as gs
+from .config import WalkConfig
+from .kernels import landing_radius, point_in_polygon, sole_polygon, swing_progress
+from .zmp_saturator import SUPPORT_SIZE
+
+
+class GaitTransition(LeafSystem):
+    """Which soles are on the ground, which foot pivots, and the referential COM.
+
+    Discrete state: the gait-state vector of :mod:`simreg_drake.gait_state`,
+    updated every control tick by these rules (no clock, no walking period):
+
+    * **Lift-off** (double -> single support): while steps remain, the
+      kicking foot lifts when the desired ZMP is inside the pivoting sole
+      (section II-B, "ZMP is required to be within the pivoting sole ... in
+      order to detach the kicking foot").  p_K0 and the landing radius
+      |x_S - x_K0 + s| of eq. (10) are stored.
+    * **Touchdown** (single -> double): when the filtered swing foot has
+      travelled the landing radius, theta of eq. (10) = 1, i.e. when eq. (9)
+      brings it back to the ground.  It stands where it landed, becomes the
+      pivoting foot, and the step count increases.
+    * **Goal state**, eq. (11): ref x = x_S + r s, ref y = y_S on the pivot.
+      In the ``modified`` reading the lateral reference is blended with the
+      swing progress, ref y = (1 - theta) y_S + theta y_K0, so it reaches the
+      landing foot at touchdown instead of jumping there (README, "Readings").
+    * **Stop**: after ``steps`` touchdowns the reference goes to the feet
+      midpoint (``literal``), or first to (midpoint x, landed foot y) and
+      to the midpoint once the COM is slower than ``settle_speed_mps``
+      (``modified``).
+
+    ``touchdown`` is 1 during the tick whose update lands the foot, so the
+    simulated regulator can reset its ZMP in the same tick.
+
+    .. pydrake_system::
+
+        name: GaitTransition
+        input_ports:
+        - com_state
+        - desired_zmp
+        - filtered_foot_positions
+        output_ports:
+        - gait_state
+        - reference_com
+        - support
+        - touchdown
+    """
+
+    def __init__(self, config: WalkConfig):
+        super().__init__()
+        config.validate()
+        self._cfg = config
+        self._sole = (config.sole_toe_m, config.sole_heel_m, config.sole_side_m)
+        self._modified = config.reading == "modified"
+        self.com_state_input = self.DeclareVectorInputPort("com_state", 4)
+        self.desired_zmp_input = self.DeclareVectorInputPort("desired_zmp", 2)
+        self.filtered_foot_positions_input = self.DeclareVectorInputPort("filtered_foot_positions", 4)
+        self._state_index = self.DeclareDiscreteState(BasicVector(self.initial_gait_state()))
+        xd = {self.xd_ticket()}
+        feet = self.filtered_foot_positions_input.ticket()
+        self.gait_state_output = self.DeclareStateOutputPort("gait_state", self._state_index)
+        self.reference_com_output = self.DeclareVectorOutputPort(
+            "reference_com", 2, self._calc_reference_com, prerequisites_of_calc=xd | {feet})
+        self.support_output = self.DeclareVectorOutputPort(
+            "support", SUPPORT_SIZE, self._calc_support, prerequisites_of_calc=xd)
+        self.touchdown_output = self.DeclareVectorOutputPort(
+            "touchdown", 1, self._calc_touchdown, prerequisites_of_calc=xd | {feet})
+        self.DeclarePeriodicDiscreteUpdateEvent(config.control_period_s, 0.0, self._update)
+
+    # ------------------------------------------------------------------ state
+    def initial_gait_state(self) -> np.ndarray:
+        """Both feet down at (0, +-foot_y), the non-swinging foot pivots, eq. (11) reference."""
+        c = self._cfg
+        g = np.zeros(gs.SIZE)
+        g[gs.PHASE] = gs.DOUBLE
+        g[gs.PIVOT] = gs.LEFT if c.first_swing_foot == "right" else gs.RIGHT
+        g[gs.LEFT_X:gs.LEFT_Y + 1] = (0.0, c.foot_y_m)
+        g[gs.RIGHT_X:gs.RIGHT_Y + 1] = (0.0, -c.foot_y_m)
+        if c.steps == 0:
+            g[gs.STAGE] = gs.SETTLED
+            g[gs.REF_X:gs.REF_Y + 1] = 0.0, 0.0
+        else:
+            self._set_walking_reference(g)
+        return g
+
+    def _set_walking_reference(self, g):
+        s = gs.foot_xy(g, gs.pivot(g))
+        g[gs.REF_X] = s[0] + self._cfg.r * self._cfg.stride_m  # eq. (11)
+        g[gs.REF_Y] = s[1]
+
+    def _progress(self, g, feet) -> float:
+        k = gs.kicking(g)
+        return swing_progress(feet[2 * k:2 * k + 2], g[gs.KICK0_X:gs.KICK0_Y + 1], g[gs.RADIUS])
+
+    def _lands(self, g, feet) -> bool:
+        return gs.is_single(g) and self._progress(g, feet) >= 1.0
+
+    # ---------------------------------------------------------------- outputs
+    def _calc_reference_com(self, context, output):
+        g = context.get_discrete_state(self._state_index).get_value()
+        ref = g[gs.REF_X:gs.REF_Y + 1].copy()
+        if self._modified and gs.is_single(g) and g[gs.STAGE] == gs.WALKING:
+            theta = self._progress(g, self.filtered_foot_positions_input.Eval(context))
+            ref[1] = (1.0 - theta) * g[gs.REF_Y] + theta * g[gs.KICK0_Y]
+        output.SetFromVector(ref)
+
+    def _calc_support(self, context, output):
+        g = context.get_discrete_state(self._state_index).get_value()
+        left, right = gs.grounded(g)
+        output.SetFromVector(np.concatenate([g[gs.LEFT_X:gs.RIGHT_Y + 1], [float(left), float(right)]]))
+
+    def _calc_touchdown(self, context, output):
+        g = context.get_discrete_state(self._state_index).get_value()
+        output.SetAtIndex(0, 1.0 if self._lands(g, self.filtered_foot_positions_input.Eval(context)) else 0.0)
+
+    # ----------------------------------------------------------------- update
+    def _update(self, context, discrete_state):
+        g = context.get_discrete_state(self._state_index).get_value().copy()
+        c = self._cfg
+        feet = self.filtered_foot_positions_input.Eval(context)
+        if gs.is_single(g):
+            if self._lands(g, feet):
+                k = gs.kicking(g)
+                g[gs.LEFT_X + 2 * k:gs.LEFT_X + 2 * k + 2] = feet[2 * k:2 * k + 2]
+                g[gs.PHASE] = gs.DOUBLE
+                g[gs.PIVOT] = k
+                g[gs.STEPS_DONE] += 1
+                if g[gs.STEPS_DONE] < c.steps:
+                    self._set_walking_reference(g)
+                else:
+                    mid = 0.5 * (g[gs.LEFT_X:gs.LEFT_Y + 1] + g[gs.RIGHT_X:gs.RIGHT_Y + 1])
+                    if self._modified:
+                        g[gs.STAGE] = gs.STOPPING
+                        g[gs.REF_X], g[gs.REF_Y] = mid[0], g[gs.LEFT_Y + 2 * k]
+                    else:
+                        g[gs.STAGE] = gs.SETTLED
+                        g[gs.REF_X], g[gs.REF_Y] = mid
+        elif g[gs.STAGE] == gs.WALKING:
+            p = gs.pivot(g)
+            sole = sole_polygon(gs.foot_xy(g, p), *self._sole)
+            if point_in_polygon(sole, self.desired_zmp_input.Eval(context)):
+                k = 1 - p
+                g[gs.PHASE] = gs.SINGLE
+                g[gs.KICK0_X:gs.KICK0_Y + 1] = gs.foot_xy(g, k)
+                g[gs.RADIUS] = landing_radius(g[gs.LEFT_X + 2 * p], g[gs.LEFT_X + 2 * k], c.stride_m)
+        elif g[gs.STAGE] == gs.STOPPING:
+            comdot = self.com_state_input.Eval(context)[2:4]
+            if np.hypot(*comdot) < c.settle_speed_mps:
+                g[gs.STAGE] = gs.SETTLED
+                g[gs.REF_X:gs.REF_Y + 1] = 0.5 * (g[gs.LEFT_X:gs.LEFT_Y + 1] + g[gs.RIGHT_X:gs.RIGHT_Y + 1])
+        discrete_state.get_mutable_vector(self._state_index).SetFromVector(g)

@@ -1,0 +1,71 @@
+"""The simulated COM-ZMP regulator (section II-A, eq. 4-5)."""
+
+import numpy as np
+from pydrake.systems.framework import BasicVector, LeafSystem
+
+from .config import WalkConfig
+from .kernels import regulator_gains, zmp_rate
+
+
+class SimulatedRegulator(LeafSystem):
+    """Pole-placed regulator whose ZMP is not bounded: the *simulated* ZMP.
+
+    Per axis the regulator's state is [x, xdot, x_Z] (eq. 4); the COM part
+    [x, xdot] is the measured ``com_state`` and the ZMP part is this
+    system's discrete state, the simulated ZMP (m, world x/y).  Each control
+    tick it integrates the rate of eq. (5),
+
+        d/dt x~_Z = k^T ([ref, 0, ref] - [x, xdot, x~_Z]),
+
+    with k placed by python-control at ``poles_x`` / ``poles_y`` for
+    omega^2 = g / z.  At touchdown (``touchdown`` > 0.5) it is instead reset
+    to the desired ZMP of the support before landing (section II-A: "the
+    motion continuity at the moment of landing is held by resetting the
+    simulated ZMP for the actually desired ZMP").
+
+    Sampled at ``control_period_s`` (zero-order hold on u, exact for the
+    integrator x~_Z).
+
+    .. pydrake_system::
+
+        name: SimulatedRegulator
+        input_ports:
+        - com_state
+        - reference_com
+        - desired_zmp
+        - touchdown
+        output_ports:
+        - simulated_zmp
+    """
+
+    def __init__(self, config: WalkConfig):
+        super().__init__()
+        config.validate()
+        omega2 = config.gravity_mps2 / config.com_height_m
+        self.gains_x = regulator_gains(omega2, config.poles_x)
+        self.gains_y = regulator_gains(omega2, config.poles_y)
+        self._period = config.control_period_s
+        self.com_state_input = self.DeclareVectorInputPort("com_state", 4)
+        self.reference_com_input = self.DeclareVectorInputPort("reference_com", 2)
+        self.desired_zmp_input = self.DeclareVectorInputPort("desired_zmp", 2)
+        self.touchdown_input = self.DeclareVectorInputPort("touchdown", 1)
+        self._zmp_index = self.DeclareDiscreteState(BasicVector(np.asarray(config.initial_com_m, float)))
+        self.simulated_zmp_output = self.DeclareStateOutputPort("simulated_zmp", self._zmp_index)
+        self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._update)
+
+    def simulated_zmp_rate(self, com_state, reference_com, zmp_sim) -> np.ndarray:
+        """Eq. (5) for x and y (m/s)."""
+        return np.array([
+            zmp_rate(self.gains_x, reference_com[0], com_state[0], com_state[2], zmp_sim[0]),
+            zmp_rate(self.gains_y, reference_com[1], com_state[1], com_state[3], zmp_sim[1]),
+        ])
+
+    def _update(self, context, discrete_state):
+        zmp_sim = context.get_discrete_state(self._zmp_index).get_value()
+        if self.touchdown_input.Eval(context)[0] > 0.5:
+            new = self.desired_zmp_input.Eval(context)
+        else:
+            u = self.simulated_zmp_rate(self.com_state_input.Eval(context),
+                                        self.reference_com_input.Eval(context), zmp_sim)
+            new = zmp_sim + self._period * u
+        discrete_state.get_mutable_vector(self._zmp_index).SetFromVector(new)

@@ -1,0 +1,250 @@
+"""Running the walk headless and turning the logs into results and files."""
+
+import csv
+import json
+import math
+import os
+import sys
+import tempfile
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import EventStatus
+
+from . import gait_state as gs
+from .config import WalkConfig
+from .diagram import build_walking_diagram
+from .errors import ConfigError
+from .kernels import signed_distance_outside, swing_progress
+from .zmp_saturator import support_region
+
+FALL_DISTANCE_M = 0.3
+"""The walk has failed when the COM is farther than this from the desired ZMP."""
+
+TRAJECTORY_COLUMNS = (
+    "t", "ref_x", "ref_y", "com_x", "com_y", "comdot_x", "comdot_y", "zmp_sim_x", "zmp_sim_y",
+    "zmp_des_x", "zmp_des_y", "left_target_x", "left_target_y", "right_target_x", "right_target_y",
+    "left_x", "left_y", "left_z", "right_x", "right_y", "right_z", "support", "theta")
+
+
+@dataclass
+class WalkResult:
+    """Logged signals of one run, sampled every control tick (arrays of shape (n, k))."""
+
+    config: WalkConfig
+    t: np.ndarray
+    reference_com: np.ndarray
+    com_state: np.ndarray
+    simulated_zmp: np.ndarray
+    desired_zmp: np.ndarray
+    foot_targets: np.ndarray
+    foot_positions: np.ndarray
+    gait_state: np.ndarray
+    support: np.ndarray
+    sim_time: float
+    wall_time: float
+    fell: bool
+    events: list = field(default_factory=list)
+
+    def support_labels(self) -> list[str]:
+        return [gs.support_label(g) for g in self.gait_state]
+
+    def max_zmp_outside_support(self) -> float:
+        """Largest distance (m) of the desired ZMP outside the hull of the grounded soles."""
+        c = self.config
+        worst = 0.0
+        for zmp, sup in zip(self.desired_zmp, self.support):
+            poly = support_region(sup, c.sole_toe_m, c.sole_heel_m, c.sole_side_m)
+            worst = max(worst, signed_distance_outside(poly, zmp))
+        return worst
+
+    def summary(self) -> dict:
+        v = self.com_state[-1, 2:4]
+        steps = int(round(self.gait_state[-1, gs.STEPS_DONE]))
+        return {
+            "steps": steps,
+            "steps_commanded": self.config.steps,
+            "stride_m": self.config.stride_m,
+            "reading": self.config.reading,
+            "fell": bool(self.fell),
+            "final_com_speed": float(np.hypot(*v)),
+            "final_com": [float(x) for x in self.com_state[-1, 0:2]],
+            "final_feet_midpoint": [float(x) for x in 0.5 * (self.support[-1, 0:2] + self.support[-1, 2:4])],
+            "max_zmp_outside_support": float(self.max_zmp_outside_support()),
+            "first_liftoff_time": _first(self.events, "liftoff"),
+            "first_touchdown_time": _first(self.events, "touchdown"),
+            "sim_time": float(self.sim_time),
+            "wall_time": float(self.wall_time),
+        }
+
+
+def _first(events, kind):
+    for e in events:
+        if e["event"] == kind:
+            return e["t"]
+    return None
+
+
+def extract_events(t: np.ndarray, gait: np.ndarray) -> list[dict]:
+    """Lift-off and touchdown rows from the gait-state log (foot position at that moment)."""
+    events = []
+    for i in range(1, len(t)):
+        before, after = gait[i - 1], gait[i]
+        if before[gs.PHASE] == after[gs.PHASE]:
+            continue
+        if after[gs.PHASE] == gs.SINGLE:
+            foot = gs.kicking(after)
+            kind = "liftoff"
+        else:
+            foot = gs.kicking(before)
+            kind = "touchdown"
+        x, y = gs.foot_xy(after, foot)
+        events.append({"t": float(t[i]), "event": kind, "foot": gs.FOOT_NAMES[foot], "x": float(x), "y": float(y)})
+    return events
+
+
+def run_walk(config: WalkConfig, duration_s: float, progress=None) -> WalkResult:
+    """Simulates the pendulum walk for ``duration_s`` seconds and returns its logs.
+
+    ``progress(t_sim)`` is called about every 0.1 s of simulated time.  The
+    run ends early (``fell``) when a state is not finite or the COM is more
+    than :data:`FALL_DISTANCE_M` from the desired ZMP.
+    """
+    config.validate()
+    if not (isinstance(duration_s, (int, float)) and math.isfinite(duration_s) and duration_s > 0):
+        raise ConfigError(f"duration: must be > 0 s, got {duration_s}")
+    walking = build_walking_diagram(config)
+    diagram = walking.diagram
+    simulator = Simulator(diagram)
+    context = simulator.get_mutable_context()
+    walking.initialize(context)
+    # The controller is sampled at 1 kHz: the integrator never steps across a tick.
+    simulator.get_mutable_integrator().set_maximum_step_size(config.control_period_s)
+    simulator.get_mutable_integrator().set_target_accuracy(1e-8)
+    plant = walking.system("plant")
+    saturator = walking.system("zmp_saturator")
+    plant_context = plant.GetMyContextFromRoot(context)
+    sat_context = saturator.GetMyContextFromRoot(context)
+    fell = {"value": False}
+
+    def monitor(ctx):
+        s = plant.com_state_output.Eval(plant_context)
+        zmp = saturator.desired_zmp_output.Eval(sat_context)
+        if not np.all(np.isfinite(s)) or math.hypot(s[0] - zmp[0], s[1] - zmp[1]) > FALL_DISTANCE_M:
+            fell["value"] = True
+            return EventStatus.ReachedTermination(diagram, "fell")
+        return EventStatus.Succeeded()
+
+    simulator.set_monitor(monitor)
+    simulator.Initialize()
+    t_wall = time.perf_counter()
+    chunk = 0.1
+    while context.get_time() < duration_s - 1e-12 and not fell["value"]:
+        status = simulator.AdvanceTo(min(duration_s, context.get_time() + chunk))
+        if progress is not None:
+            progress(context.get_time())
+        if status.reason() == status.ReturnReason.kReachedTerminationCondition:
+            break
+    wall = time.perf_counter() - t_wall
+
+    logs = {name: sink.FindLog(context) for name, sink in walking.loggers.items()}
+    t = logs["gait_state"].sample_times()
+    n = len(t)
+
+    def data(name):
+        return logs[name].data().T[:n]
+
+    result = WalkResult(
+        config=config, t=t, reference_com=data("reference_com"), com_state=data("com_state"),
+        simulated_zmp=data("simulated_zmp"), desired_zmp=data("desired_zmp"),
+        foot_targets=data("foot_targets"), foot_positions=data("foot_positions"),
+        gait_state=data("gait_state"), support=data("support"),
+        sim_time=float(context.get_time()), wall_time=wall, fell=fell["value"])
+    if not np.all(np.isfinite(result.com_state)):
+        result.fell = True
+    result.events = extract_events(result.t, result.gait_state)
+    return result
+
+
+# ----------------------------------------------------------------------------
+# Files
+
+
+def _atomic_write(path: Path, write) -> None:
+    """Writes through a temporary file in the same folder and renames it into place."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", newline="") as f:
+            write(f)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def write_events_csv(result: WalkResult, path: Path) -> None:
+    def write(f):
+        w = csv.writer(f)
+        w.writerow(["t", "event", "foot", "x", "y"])
+        for e in result.events:
+            w.writerow([f"{e['t']:.4f}", e["event"], e["foot"], f"{e['x']:.6f}", f"{e['y']:.6f}"])
+    _atomic_write(path, write)
+
+
+def trajectory_rows(result: WalkResult):
+    labels = result.support_labels()
+    for i in range(len(result.t)):
+        g = result.gait_state[i]
+        theta = 0.0
+        if gs.is_single(g):
+            k = gs.kicking(g)
+            theta = swing_progress(result.foot_positions[i, 3 * k:3 * k + 2], g[gs.KICK0_X:gs.KICK0_Y + 1],
+                                   g[gs.RADIUS])
+        yield [result.t[i], *result.reference_com[i], *result.com_state[i],
+               *result.simulated_zmp[i], *result.desired_zmp[i], *result.foot_targets[i],
+               *result.foot_positions[i], labels[i], theta]
+
+
+def write_trajectory_csv(result: WalkResult, path: Path) -> None:
+    def write(f):
+        w = csv.writer(f)
+        w.writerow(TRAJECTORY_COLUMNS)
+        for row in trajectory_rows(result):
+            w.writerow([r if isinstance(r, str) else f"{r:.6f}" for r in row])
+    _atomic_write(path, write)
+
+
+def write_outputs(result: WalkResult, out_dir: Path, figures: bool = True) -> dict:
+    """Writes events.csv, trajectory.csv, summary.json (and fig10/fig11.png) into out_dir."""
+    out_dir = Path(out_dir)
+    write_events_csv(result, out_dir / "events.csv")
+    write_trajectory_csv(result, out_dir / "trajectory.csv")
+    summary = result.summary()
+    if figures:
+        from .figures import save_fig10, save_fig11
+        save_fig10(result, out_dir / "fig10.png")
+        save_fig11(result, out_dir / "fig11.png")
+    _atomic_write(out_dir / "summary.json", lambda f: json.dump(summary, f, indent=2))
+    return summary
+
+
+def terminal_progress(duration_s: float):
+    """A progress callback that redraws one line on a terminal, or None when not a tty."""
+    if not sys.stderr.isatty():
+        return None
+    start = time.perf_counter()
+
+    def progress(t):
+        frac = min(1.0, t / duration_s)
+        bar = "#" * int(30 * frac)
+        sys.stderr.write(f"\r  simulating [{bar:<30}] {t:6.2f} / {duration_s:.2f} s  "
+                         f"({time.perf_counter() - start:5.1f} s wall)")
+        if frac >= 1.0:
+            sys.stderr.write("\n")
+        sys.stderr.flush()
+    return progress
