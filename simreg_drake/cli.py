@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 from .config import READINGS, WalkConfig, dump_config, load_config
+from .errors import ConfigError
 from .errors import SimregError
 
 EXIT_USAGE = 2
@@ -67,14 +68,22 @@ def _config_from_args(args) -> WalkConfig:
         overrides["stride_m"] = args.stride
     if args.reading is not None:
         overrides["reading"] = args.reading
-    return cfg.with_overrides(**overrides)
+    try:
+        return cfg.with_overrides(**overrides)
+    except ConfigError as e:
+        # Name the option the user typed, not only the configuration field.
+        option = {"steps": "--steps", "stride_m": "--stride", "reading": "--reading"}
+        field_name = str(e).split(":", 1)[0]
+        if field_name in overrides and field_name in option:
+            raise ConfigError(f"{option[field_name]} ({e})") from None
+        raise
 
 
 def cmd_walk(args) -> int:
     from .walk import run_walk, terminal_progress, write_outputs
-    cfg = _config_from_args(args)
     if args.duration <= 0:
         raise SimregError(f"--duration: must be > 0 s, got {args.duration}")
+    cfg = _config_from_args(args)
     out = Path(args.out)
     result = run_walk(cfg, args.duration, progress=terminal_progress(args.duration))
     summary = write_outputs(result, out, figures=not args.no_figures)

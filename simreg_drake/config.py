@@ -139,6 +139,18 @@ class WalkConfig:
         return dataclasses.replace(self, **kwargs).validate()
 
 
+def mighty_walk_config() -> WalkConfig:
+    """Section IV's controller on mighty's own feet (``../shared/mighty``).
+
+    mighty's sole reaches 0.0564 m to the toe, 0.0426 m to the heel and
+    0.036 m to each side of the ankle; the ankles stand 0.042 m either side
+    of the midline.  With the COM at 0.27 m each leg reaches about 0.1 m
+    ahead of the hip, so the stride is 0.12 m (legs reach 0.1 - 0.15 m).
+    """
+    return WalkConfig(sole_toe_m=0.0564, sole_heel_m=0.0426, sole_side_m=0.036, foot_y_m=0.042,
+                      inner_boundary_offset_m=0.072, stride_m=0.12).validate()
+
+
 def _finite(v) -> bool:
     try:
         return math.isfinite(float(v))
