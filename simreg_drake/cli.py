@@ -56,6 +56,8 @@ def build_parser() -> argparse.ArgumentParser:
     w.add_argument("--out", default="out", metavar="DIR", help="output folder (default out)")
     w.add_argument("--no-figures", action="store_true", help="skip fig10.png / fig11.png")
     sub.add_parser("config", help="print the default configuration as YAML")
+    d = sub.add_parser("diagrams", help="regenerate the Diagram pictures (DOT + SVG)")
+    d.add_argument("--out", default="diagrams", metavar="DIR", help="output folder (default diagrams)")
     return p
 
 
@@ -98,12 +100,18 @@ def cmd_config(args) -> int:
     return 0
 
 
+def cmd_diagrams(args) -> int:
+    from .diagram_export import export_diagrams
+    for path in export_diagrams(Path(args.out)):
+        print(path)
+    return 0
+
+
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
     try:
-        if args.command == "walk":
-            return cmd_walk(args)
-        return cmd_config(args)
+        commands = {"walk": cmd_walk, "config": cmd_config, "diagrams": cmd_diagrams}
+        return commands[args.command](args)
     except SimregError as e:
         print(f"simreg-drake: error: {e}", file=sys.stderr)
         return EXIT_USAGE

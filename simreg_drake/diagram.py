@@ -97,14 +97,16 @@ def add_walking_controller(builder: DiagramBuilder, config: WalkConfig, com_stat
     return s
 
 
-def build_walking_diagram(config: WalkConfig, meshcat=None, log_period_s: float | None = None) -> WalkingDiagram:
+def build_walking_diagram(config: WalkConfig, meshcat=None, log_period_s: float | None = None,
+                          with_loggers: bool = True) -> WalkingDiagram:
     """The paper's controller (Fig. 8) driving the inverted pendulum of section IV.
 
     Systems are named ``plant``, ``simulated_regulator``, ``zmp_saturator``,
     ``gait_transition``, ``foot_planner``, ``foot_target_hold``,
     ``foot_filter``, ``swing_foot`` and ``ip_observer``; each port of
     :data:`LOGGED_PORTS` is logged every ``log_period_s`` (default: the
-    control period) into ``loggers[name]`` (Drake ``VectorLogSink``).
+    control period) into ``loggers[name]`` (Drake ``VectorLogSink``), unless
+    ``with_loggers`` is False (the diagram pictures leave them out).
     ``meshcat`` is accepted for a common factory signature; the pendulum
     diagram draws nothing.
     """
@@ -115,7 +117,7 @@ def build_walking_diagram(config: WalkConfig, meshcat=None, log_period_s: float 
     systems["plant"] = plant
     period = config.control_period_s if log_period_s is None else log_period_s
     loggers = {}
-    for log_name, sys_name, port_name in LOGGED_PORTS:
+    for log_name, sys_name, port_name in (LOGGED_PORTS if with_loggers else ()):
         sys = systems[sys_name]
         port = sys.get_output_port() if port_name is None else sys.GetOutputPort(port_name)
         sink = builder.AddNamedSystem(f"log_{log_name}", VectorLogSink(port.size(), period))
