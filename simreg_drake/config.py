@@ -15,6 +15,7 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import yaml
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 
 from .errors import ConfigError
@@ -185,10 +186,30 @@ def load_config_text(text: str, source: str = "<string>") -> WalkConfig:
     if not text.strip():
         return WalkConfig().validate()
     try:
-        cfg = yaml_load_typed(schema=WalkConfig, data=text)
-    except Exception as e:  # Drake raises RuntimeError/TypeError with a message
-        msg = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
-        raise ConfigError(f"config {source}: {msg}") from None
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as e:
+        where = ""
+        mark = getattr(e, "problem_mark", None)
+        if mark is not None:
+            where = f" (line {mark.line + 1}, column {mark.column + 1})"
+        raise ConfigError(f"config {source}: malformed YAML{where}: {getattr(e, 'problem', e)}") from None
+    if data is None:
+        return WalkConfig().validate()
+    if not isinstance(data, dict):
+        raise ConfigError(f"config {source}: must be a mapping of field: value, got {type(data).__name__}")
+    fields = {f.name: f for f in dataclasses.fields(WalkConfig)}
+    unknown = sorted(set(map(str, data)) - set(fields))
+    if unknown:
+        raise ConfigError(f"config {source}: unknown field(s) {unknown}; accepted: {sorted(fields)}")
+    for key, value in data.items():
+        # Load field by field so a wrong type names its field.
+        try:
+            yaml_load_typed(schema=WalkConfig, data=yaml.safe_dump({key: value}))
+        except Exception:
+            expected = {int: "an integer", float: "a number", str: "a string"}.get(
+                fields[key].type, "a list of numbers")
+            raise ConfigError(f"{key}: must be {expected}, got {value!r}") from None
+    cfg = yaml_load_typed(schema=WalkConfig, data=text)
     return cfg.validate()
 
 

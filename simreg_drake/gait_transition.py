@@ -15,10 +15,11 @@ class GaitTransition(LeafSystem):
     Discrete state: the gait-state vector of :mod:`simreg_drake.gait_state`,
     updated every control tick by these rules (no clock, no walking period):
 
-    * **Lift-off** (double -> single support): while steps remain, the
-      kicking foot lifts when the desired ZMP is inside the pivoting sole
-      (section II-B, "ZMP is required to be within the pivoting sole ... in
-      order to detach the kicking foot").  p_K0 and the landing radius
+    * **Lift-off** (double -> single support): while steps remain and the
+      reference is outside the pivoting sole (a step is needed), the kicking
+      foot lifts when the desired ZMP is inside the pivoting sole (section
+      II-B, "ZMP is required to be within the pivoting sole ... in order to
+      detach the kicking foot").  p_K0 and the landing radius
       |x_S - x_K0 + s| of eq. (10) are stored.
     * **Touchdown** (single -> double): when the filtered swing foot has
       travelled the landing radius, theta of eq. (10) = 1, i.e. when eq. (9)
@@ -142,7 +143,11 @@ class GaitTransition(LeafSystem):
         elif g[gs.STAGE] == gs.WALKING:
             p = gs.pivot(g)
             sole = sole_polygon(gs.foot_xy(g, p), *self._sole)
-            if point_in_polygon(sole, self.desired_zmp_input.Eval(context)):
+            # A step is needed only while eq. (11) puts the reference outside the
+            # pivot sole ("locating ref p_G out of the supporting region on
+            # purpose"); otherwise the pivot alone can hold the COM there.
+            if (point_in_polygon(sole, self.desired_zmp_input.Eval(context))
+                    and not point_in_polygon(sole, g[gs.REF_X:gs.REF_Y + 1])):
                 k = 1 - p
                 g[gs.PHASE] = gs.SINGLE
                 g[gs.KICK0_X:gs.KICK0_Y + 1] = gs.foot_xy(g, k)

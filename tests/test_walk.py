@@ -189,3 +189,13 @@ def test_write_outputs_files(default_walk, tmp_path):
         png = (tmp_path / name).read_bytes()
         assert png[:8] == b"\x89PNG\r\n\x1a\n", name
         assert len(png) > 1000
+
+
+def test_tiny_stride_does_not_leave_robot_on_one_foot():
+    """Stride 0.03 m (ref inside the pivot sole): no step is taken, so no foot should lift and stay lifted."""
+    r = run_walk(WalkConfig(stride_m=0.03).validate(), 2.0)
+    assert not r.fell
+    assert r.summary()["steps"] == 0  # README: "With a stride of 0.03 m no step happens"
+    # A lift-off that is never followed by a touchdown leaves the robot in single support for good.
+    assert _events(r, "liftoff") == [], r.events
+    assert r.support_labels()[-1] == "double"

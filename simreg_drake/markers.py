@@ -1,0 +1,218 @@
+"""The markers of the paper's Fig. 12, drawn in Meshcat (live and in recordings)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from pydrake.geometry import Box, Meshcat, MeshcatVisualizerParams, Rgba, Sphere
+from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.systems.framework import EventStatus, LeafSystem
+
+from .config import WalkConfig
+from .kernels import sole_polygon
+from .zmp_saturator import SUPPORT_SIZE
+
+RED = Rgba(0.9, 0.05, 0.05, 1.0)
+GREEN = Rgba(0.05, 0.8, 0.1, 1.0)
+BLUE = Rgba(0.1, 0.2, 0.95, 1.0)
+ORANGE = Rgba(1.0, 0.55, 0.0, 1.0)
+MAGENTA = Rgba(1.0, 0.0, 1.0, 1.0)
+FOOTPRINT = Rgba(0.1, 0.1, 0.1, 1.0)
+
+SUPPORT_Z_M = 0.001
+"""Height of the support region's top face above the ground (m): above the grid, below the soles' edges."""
+SUPPORT_THICKNESS_M = 0.001
+FOOTPRINT_Z_M = 0.0025
+_MIN_SCALE = 1e-6
+
+
+def _rot_z(R2: np.ndarray) -> RotationMatrix:
+    """The 3-D rotation about z of a proper 2-D rotation matrix."""
+    return RotationMatrix(np.array([[R2[0, 0], R2[0, 1], 0.0], [R2[1, 0], R2[1, 1], 0.0], [0.0, 0.0, 1.0]]))
+
+
+def bridge_parallelogram(left_xy, right_xy, toe: float, heel: float, side: float):
+    """The parallelogram that joins two equal sole rectangles into their convex hull.
+
+    For soles R and R + d (d = right - left), hull(R u (R + d)) = R (+) [0, d]
+    (Minkowski sum) = R u (R + d) u P, where P = {v- + a (v+ - v-) + b d :
+    a, b in [0, 1]} and v+, v- are R's corners farthest along +-n, n
+    perpendicular to d (a diagonal of R).  Returns (origin v- (2,), side
+    vectors (2, 2) as columns [v+ - v-, d]), m, world x/y.
+    """
+    left_xy = np.asarray(left_xy, dtype=float)
+    d = np.asarray(right_xy, dtype=float) - left_xy
+    corners = sole_polygon(left_xy, toe, heel, side)
+    n = np.array([-d[1], d[0]])
+    proj = corners @ n
+    v_minus, v_plus = corners[int(np.argmin(proj))], corners[int(np.argmax(proj))]
+    return v_minus, np.column_stack([v_plus - v_minus, d])
+
+
+def parallelogram_transforms(origin, sides):
+    """(X_outer, scale (3,), X_inner) so that outer * scale * inner maps the unit square onto the parallelogram.
+
+    The unit square [0, 1]^2 goes to origin + sides @ [a, b]: sides = U S V^T
+    (singular value decomposition, U and V^T proper rotations), so a rotation
+    V^T, a non-uniform scale S and a rotation U plus the translation: rigid
+    transforms and a ``scale`` property, both of which Meshcat records.
+    """
+    A = np.asarray(sides, dtype=float)
+    if np.linalg.det(A) < 0.0:
+        A = A[:, ::-1]  # same parallelogram, counter-clockwise sides
+    U, S, Vt = np.linalg.svd(A)
+    if np.linalg.det(U) < 0.0:  # det(A) >= 0: U and Vt are both improper; flip both
+        U[:, 1] *= -1.0
+        Vt[1, :] *= -1.0
+    X_outer = RigidTransform(_rot_z(U), [float(origin[0]), float(origin[1]), 0.0])
+    scale = [max(float(S[0]), _MIN_SCALE), max(float(S[1]), _MIN_SCALE), 1.0]
+    return X_outer, scale, RigidTransform(_rot_z(Vt))
+
+
+class WalkMarkers(LeafSystem):
+    """The markers of Fig. 12 in a Meshcat scene, for live viewing and recordings.
+
+    * red ball: the referential COM (eq. 11), at the pendulum height
+      ``com_height_m``;
+    * green ball: the simulated ZMP, on the ground;
+    * small blue ball: the desired ZMP, on the ground;
+    * small orange ball: the desired COM (``desired_com`` input, optional;
+      hidden when unconnected);
+    * magenta area: the support region, the convex hull of the grounded
+      soles (each sole is ``sole_toe_m`` ahead, ``sole_heel_m`` behind and
+      ``sole_side_m`` to each side of its foot point);
+    * dark outlines: the footprints, each sole's rectangle at its foot's
+      standing position (``support`` x/y).
+
+    Inputs (m, world x/y): ``reference_com`` (2), ``simulated_zmp`` (2),
+    ``desired_zmp`` (2), ``support`` (6: left x, y, right x, y, left
+    grounded, right grounded) and the optional ``desired_com`` (3, x, y, z).
+
+    Every object is created once, in the constructor, under ``prefix``;
+    the publish events only move them (``SetTransform``) and switch them on
+    and off (``SetProperty`` "visible"), always with ``time_in_recording``,
+    so a recording started with ``Meshcat.StartRecording`` (or
+    ``MeshcatVisualizer.StartRecording``, which records into the same
+    Meshcat animation) replays them with the robot.  The support region is
+    exact and recordable: one thin magenta box per sole, shown while that
+    sole is grounded, and in double support a parallelogram bridging them
+    (see :func:`bridge_parallelogram`), drawn as a unit square under a
+    rotation, a ``scale`` property and a rotation.
+
+    Publishes every ``publish_period_s`` (default: MeshcatVisualizer's,
+    so the markers land on the recording's frames) and on ForcedPublish.
+    The Meshcat is the caller's: this system never creates one.  Meshcat
+    calls must come from the thread that created the Meshcat.
+
+    .. pydrake_system::
+
+        name: WalkMarkers
+        input_ports:
+        - reference_com
+        - simulated_zmp
+        - desired_zmp
+        - support
+        - desired_com (optional)
+    """
+
+    def __init__(self, meshcat: Meshcat, config: WalkConfig, *, prefix: str = "/drake/markers",
+                 publish_period_s: float | None = None):
+        super().__init__()
+        config.validate()
+        if meshcat is None:
+            raise ValueError("WalkMarkers needs a pydrake.geometry.Meshcat")
+        if publish_period_s is None:
+            publish_period_s = MeshcatVisualizerParams().publish_period
+        if not (math.isfinite(publish_period_s) and publish_period_s > 0):
+            raise ValueError(f"publish_period_s: must be > 0 s, got {publish_period_s}")
+        self._meshcat = meshcat
+        self._sole = (config.sole_toe_m, config.sole_heel_m, config.sole_side_m)
+        self._com_z = config.com_height_m
+        self._prefix = prefix.rstrip("/")
+        p = self._prefix
+        self.paths = {
+            "reference_com": f"{p}/reference_com",
+            "simulated_zmp": f"{p}/simulated_zmp",
+            "desired_zmp": f"{p}/desired_zmp",
+            "desired_com": f"{p}/desired_com",
+            "left_sole": f"{p}/support/left_sole",
+            "right_sole": f"{p}/support/right_sole",
+            "bridge": f"{p}/support/bridge",
+            "bridge_scale": f"{p}/support/bridge/scale",
+            "bridge_rotation": f"{p}/support/bridge/scale/rotation",
+            "bridge_square": f"{p}/support/bridge/scale/rotation/square",
+            "left_footprint": f"{p}/footprints/left",
+            "right_footprint": f"{p}/footprints/right",
+        }
+        """Meshcat path of each marker (the ones moved or toggled by the publish events)."""
+        self.reference_com_input = self.DeclareVectorInputPort("reference_com", 2)
+        self.simulated_zmp_input = self.DeclareVectorInputPort("simulated_zmp", 2)
+        self.desired_zmp_input = self.DeclareVectorInputPort("desired_zmp", 2)
+        self.support_input = self.DeclareVectorInputPort("support", SUPPORT_SIZE)
+        self.desired_com_input = self.DeclareVectorInputPort("desired_com", 3)
+        self._create_objects()
+        self.DeclarePeriodicPublishEvent(publish_period_s, 0.0, self._publish)
+        self.DeclareForcedPublishEvent(self._publish)
+
+    @property
+    def prefix(self) -> str:
+        return self._prefix
+
+    def _create_objects(self) -> None:
+        m, P = self._meshcat, self.paths
+        m.SetObject(P["reference_com"], Sphere(0.012), RED)
+        m.SetObject(P["simulated_zmp"], Sphere(0.01), GREEN)
+        m.SetObject(P["desired_zmp"], Sphere(0.006), BLUE)
+        m.SetObject(P["desired_com"], Sphere(0.008), ORANGE)
+        toe, heel, side = self._sole
+        sole_box = Box(toe + heel, 2.0 * side, SUPPORT_THICKNESS_M)
+        for name in ("left_sole", "right_sole"):
+            m.SetObject(P[name], sole_box, MAGENTA)
+        m.SetObject(P["bridge_square"], Box(1.0, 1.0, SUPPORT_THICKNESS_M), MAGENTA)
+        m.SetTransform(P["bridge_square"], RigidTransform([0.5, 0.5, 0.0]))
+        outline = np.array([[toe, side], [toe, -side], [-heel, -side], [-heel, side], [toe, side]])
+        vertices = np.vstack([outline.T, np.zeros(5)])
+        for name in ("left_footprint", "right_footprint"):
+            m.SetLine(P[name], vertices, 2.0, FOOTPRINT)
+        for name in ("left_sole", "right_sole", "bridge", "desired_com"):
+            m.SetProperty(P[name], "visible", False)
+
+    def _publish(self, context):
+        m, P = self._meshcat, self.paths
+        t = context.get_time()
+        ref = self.reference_com_input.Eval(context)
+        zs = self.simulated_zmp_input.Eval(context)
+        zd = self.desired_zmp_input.Eval(context)
+        sup = self.support_input.Eval(context)
+        m.SetTransform(P["reference_com"], RigidTransform([ref[0], ref[1], self._com_z]), time_in_recording=t)
+        m.SetTransform(P["simulated_zmp"], RigidTransform([zs[0], zs[1], 0.0]), time_in_recording=t)
+        m.SetTransform(P["desired_zmp"], RigidTransform([zd[0], zd[1], 0.0]), time_in_recording=t)
+        has_com = self.desired_com_input.HasValue(context)
+        if has_com:
+            com = self.desired_com_input.Eval(context)
+            m.SetTransform(P["desired_com"], RigidTransform(np.asarray(com, dtype=float)), time_in_recording=t)
+        m.SetProperty(P["desired_com"], "visible", bool(has_com), time_in_recording=t)
+
+        toe, heel, side = self._sole
+        left, right = sup[0:2], sup[2:4]
+        left_down, right_down = bool(sup[4] > 0.5), bool(sup[5] > 0.5)
+        # A sole box's centre is (toe - heel) / 2 ahead of its foot point.
+        dx = 0.5 * (toe - heel)
+        z = SUPPORT_Z_M - 0.5 * SUPPORT_THICKNESS_M
+        for name, xy, down in (("left", left, left_down), ("right", right, right_down)):
+            m.SetTransform(P[f"{name}_sole"], RigidTransform([xy[0] + dx, xy[1], z]), time_in_recording=t)
+            m.SetProperty(P[f"{name}_sole"], "visible", down, time_in_recording=t)
+            m.SetTransform(P[f"{name}_footprint"], RigidTransform([xy[0], xy[1], FOOTPRINT_Z_M]),
+                           time_in_recording=t)
+        X_outer, scale, X_inner = parallelogram_transforms(*bridge_parallelogram(left, right, toe, heel, side))
+        X_outer = RigidTransform(X_outer.rotation(), X_outer.translation() + [0.0, 0.0, z])
+        m.SetTransform(P["bridge"], X_outer, time_in_recording=t)
+        m.SetProperty(P["bridge_scale"], "scale", scale, time_in_recording=t)
+        m.SetTransform(P["bridge_rotation"], X_inner, time_in_recording=t)
+        m.SetProperty(P["bridge"], "visible", left_down and right_down, time_in_recording=t)
+        return EventStatus.Succeeded()
+
+    def delete(self) -> None:
+        """Removes every marker from the Meshcat scene."""
+        self._meshcat.Delete(self._prefix)

@@ -1,0 +1,376 @@
+"""Fig. 13: the pendulum walk replayed on mighty through inverse kinematics.
+
+The COM dynamics stay the inverted pendulum's (section IV: "the fullbody
+dynamics is not considered"); :class:`~simreg_drake.ik_observer.IkObserver`
+turns the desired COM and the desired feet into mighty's joint angles, and
+Drake's ``MultibodyPositionToGeometryPose`` poses mighty's geometry in a
+``SceneGraph`` for ``MeshcatVisualizer``.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+from pydrake.geometry import Meshcat, MeshcatVisualizer, MeshcatVisualizerParams, SceneGraph
+from pydrake.multibody.plant import MultibodyPlant
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder, EventStatus
+from pydrake.systems.primitives import VectorLogSink
+from pydrake.systems.rendering import MultibodyPositionToGeometryPose
+
+from . import mighty
+from .config import WalkConfig
+from .diagram import LOGGED_PORTS, WalkingDiagram, add_walking_controller
+from .errors import ConfigError
+from .ik_observer import IkObserver, make_mighty_plant
+from .markers import WalkMarkers
+from .pendulum_plant import InvertedPendulumPlant
+from .walk import FALL_DISTANCE_M, WalkResult, extract_events
+
+#: The IK ports logged every control tick besides :data:`~simreg_drake.diagram.LOGGED_PORTS`.
+IK_LOGGED_PORTS = (
+    ("mighty_positions", "ik_observer", "mighty_positions"),
+    ("com_error", "ik_observer", "com_error"),
+    ("foot_error", "ik_observer", "foot_error"),
+)
+
+REACH_TOLERANCE_M = 1e-4
+"""Residual under which :func:`mighty_stride_limit_m` counts a pose as reached."""
+
+
+# ----------------------------------------------------------------------------
+# What mighty's legs reach
+
+
+@functools.lru_cache(maxsize=32)
+def _stride_limit(com_height_m: float, foot_y_m: float) -> float:
+    ik = IkObserver(WalkConfig(com_height_m=com_height_m, foot_y_m=foot_y_m), max_iterations=60,
+                    tolerance_m=1e-7)
+    q = ik.initial_positions()
+
+    def reach(q, s):
+        feet = [-0.5 * s, foot_y_m, 0.0, 0.5 * s, -foot_y_m, 0.0]
+        q, com_err, foot_err, ori_err = ik.solve(q, [0.0, 0.0, com_height_m], feet)
+        return q, max(com_err, foot_err, ori_err * 0.05) < REACH_TOLERANCE_M
+
+    # Continuation: spread the feet 5 mm at a time from the standing pose,
+    # then bisect the last interval to 0.1 mm.
+    good, step = 0.0, 0.005
+    while good < 1.0:
+        q_try, ok = reach(q, good + step)
+        if not ok:
+            break
+        q, good = q_try, good + step
+    bad = good + step
+    while bad - good > 1e-4:
+        mid = 0.5 * (good + bad)
+        q_try, ok = reach(q, mid)
+        if ok:
+            q, good = q_try, mid
+        else:
+            bad = mid
+    return good
+
+
+def mighty_stride_limit_m(config: WalkConfig) -> float:
+    """The longest stride (m) mighty's legs reach at the config's COM height.
+
+    Found with the IK itself: in double support with the COM at (0, 0,
+    ``com_height_m``) midway between the soles, the torso upright and the
+    soles flat at y = +-``foot_y_m``, the largest x distance between the
+    two sole frames reachable within the joint limits (0.1 mm).  About
+    0.21 m at 0.27 m (each leg ~0.1 m ahead of or behind the hip).  A
+    walk needs less than this: the swing foot also trails the COM before
+    it moves (see the report of :func:`run_mighty_walk`).  Cached per
+    (COM height, foot y).
+    """
+    config.validate()
+    return _stride_limit(float(config.com_height_m), float(config.foot_y_m))
+
+
+def validate_mighty_config(config: WalkConfig) -> WalkConfig:
+    """Raises ConfigError when mighty cannot take the config's stride or stand at its COM height."""
+    config.validate()
+    try:
+        limit = mighty_stride_limit_m(config)
+    except mighty.StandingPoseError as e:
+        raise ConfigError(f"com_height_m: mighty cannot stand with the COM at {config.com_height_m} m "
+                          f"and the feet at +-{config.foot_y_m} m ({e})") from None
+    if config.stride_m > limit:
+        raise ConfigError(
+            f"stride_m: mighty's legs reach a stride of at most {limit:.3f} m with the COM at "
+            f"{config.com_height_m} m (mighty_stride_limit_m), got {config.stride_m}")
+    return config
+
+
+# ----------------------------------------------------------------------------
+# The diagram
+
+
+@dataclass
+class MightyReplayDiagram(WalkingDiagram):
+    """A :class:`~simreg_drake.diagram.WalkingDiagram` whose walk is replayed on mighty.
+
+    ``plant`` is mighty's MultibodyPlant, registered with ``scene_graph``
+    (a subsystem); it is used for kinematics only and is not a subsystem,
+    since a plant block would carry 53 integrated states nobody reads
+    (``MultibodyPositionToGeometryPose`` poses its geometry from the IK).
+    ``visualizer`` and ``markers`` are None without a Meshcat.
+    """
+
+    plant: MultibodyPlant | None = None
+    scene_graph: SceneGraph | None = None
+    meshcat: Meshcat | None = None
+    visualizer: MeshcatVisualizer | None = None
+    markers: WalkMarkers | None = None
+
+    def mighty_context(self, q):
+        """A fresh plant context of mighty at positions q (e.g. a logged ``mighty_positions`` row)."""
+        ctx = self.plant.CreateDefaultContext()
+        self.plant.SetPositions(ctx, np.asarray(q, dtype=float))
+        return ctx
+
+
+def set_replay_camera(meshcat: Meshcat, config: WalkConfig) -> None:
+    """Looks at the whole walk from the front left, a little above the hips."""
+    length = max(0.3, config.steps * config.stride_m + 0.1)
+    target = np.array([0.45 * length, 0.0, 0.18])
+    meshcat.SetCameraPose(target + np.array([0.25 + 0.35 * length, 0.55 + 0.9 * length, 0.35]), target)
+
+
+def build_mighty_replay_diagram(config: WalkConfig, meshcat: Meshcat | None = None, *,
+                                log_period_s: float | None = None, set_camera: bool = True,
+                                validate: bool = True) -> MightyReplayDiagram:
+    """The pendulum walk of Fig. 8 with mighty following it by IK (Fig. 13).
+
+    Systems: the pendulum walk of :func:`~simreg_drake.diagram.build_walking_diagram`
+    (``plant`` is the InvertedPendulumPlant, the controller blocks keep their
+    names), ``ik_observer`` (desired COM from ``ip_observer``, feet from
+    ``swing_foot``, support from ``gait_transition``), ``mighty_to_pose``
+    (MultibodyPositionToGeometryPose) and ``scene_graph``; with a Meshcat
+    also ``meshcat_visualizer`` and ``markers`` (:class:`~simreg_drake.markers.WalkMarkers`,
+    Fig. 12's markers), and the camera is put on the walk
+    (:func:`set_replay_camera`) unless ``set_camera`` is False.  Loggers
+    ``log_<name>`` for :data:`~simreg_drake.diagram.LOGGED_PORTS` and
+    :data:`IK_LOGGED_PORTS`, every ``log_period_s`` (default the control
+    period).  ``validate``: refuse a stride mighty cannot reach
+    (:func:`validate_mighty_config`).
+    """
+    if validate:
+        validate_mighty_config(config)
+    else:
+        config.validate()
+    builder = DiagramBuilder()
+    pendulum = builder.AddNamedSystem("plant", InvertedPendulumPlant(config))
+    systems = add_walking_controller(builder, config, pendulum.com_state_output, pendulum.zmp_input)
+    systems["plant"] = pendulum
+
+    scene_graph = builder.AddNamedSystem("scene_graph", SceneGraph())
+    plant = MultibodyPlant(0.0)
+    plant.set_name("mighty")
+    plant.RegisterAsSourceForSceneGraph(scene_graph)
+    mighty.add_mighty(plant)
+    plant.Finalize()
+    ik = builder.AddNamedSystem("ik_observer", IkObserver(config, plant=plant))
+    systems["ik_observer"] = ik
+    obs, swing, gait = systems["ip_observer"], systems["swing_foot"], systems["gait_transition"]
+    builder.Connect(obs.desired_com_output, ik.desired_com_input)
+    builder.Connect(swing.foot_positions_output, ik.foot_positions_input)
+    builder.Connect(gait.support_output, ik.support_input)
+    to_pose = builder.AddNamedSystem("mighty_to_pose", MultibodyPositionToGeometryPose(plant))
+    builder.Connect(ik.mighty_positions_output, to_pose.get_input_port())
+    builder.Connect(to_pose.get_output_port(), scene_graph.get_source_pose_port(plant.get_source_id()))
+
+    visualizer = markers = None
+    if meshcat is not None:
+        visualizer = MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat, MeshcatVisualizerParams())
+        visualizer.set_name("meshcat_visualizer")
+        markers = builder.AddNamedSystem("markers", WalkMarkers(meshcat, config))
+        sat, reg = systems["zmp_saturator"], systems["simulated_regulator"]
+        builder.Connect(gait.reference_com_output, markers.reference_com_input)
+        builder.Connect(reg.simulated_zmp_output, markers.simulated_zmp_input)
+        builder.Connect(sat.desired_zmp_output, markers.desired_zmp_input)
+        builder.Connect(gait.support_output, markers.support_input)
+        builder.Connect(obs.desired_com_output, markers.desired_com_input)
+        if set_camera:
+            set_replay_camera(meshcat, config)
+
+    period = config.control_period_s if log_period_s is None else log_period_s
+    loggers = {}
+    for log_name, sys_name, port_name in LOGGED_PORTS + IK_LOGGED_PORTS:
+        sys = systems[sys_name]
+        port = sys.get_output_port() if port_name is None else sys.GetOutputPort(port_name)
+        sink = builder.AddNamedSystem(f"log_{log_name}", VectorLogSink(port.size(), period))
+        builder.Connect(port, sink.get_input_port())
+        loggers[log_name] = sink
+    diagram = builder.Build()
+    diagram.set_name("simreg_walk_mighty")
+    return MightyReplayDiagram(diagram=diagram, config=config, loggers=loggers, plant=plant,
+                               scene_graph=scene_graph, meshcat=meshcat, visualizer=visualizer,
+                               markers=markers)
+
+
+# ----------------------------------------------------------------------------
+# Running it
+
+
+@dataclass
+class MightyWalkResult(WalkResult):
+    """A :class:`~simreg_drake.walk.WalkResult` plus the IK's logs and statistics.
+
+    ``mighty_positions`` (n, 27), ``com_error`` and ``foot_error`` (n,), m.
+    ``joint_names`` are the 20 revolute joints, ``joint_range_fraction``
+    (20,) the part of each joint's range the run swept, (max - min) /
+    (upper - lower), and ``joint_limit_margin_rad`` (20,) each joint's
+    smallest distance to a limit over the run.
+    """
+
+    mighty_positions: np.ndarray = field(default_factory=lambda: np.zeros((0, 27)))
+    com_error: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    foot_error: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    joint_names: tuple = ()
+    joint_range_fraction: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    joint_limit_margin_rad: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    unreachable_m: float = 1e-3
+
+    @property
+    def max_com_error_m(self) -> float:
+        return float(np.max(self.com_error)) if len(self.com_error) else 0.0
+
+    @property
+    def max_foot_error_m(self) -> float:
+        return float(np.max(self.foot_error)) if len(self.foot_error) else 0.0
+
+    def unreachable_time_s(self) -> float:
+        """Time (s) during which the IK residual exceeded ``unreachable_m``."""
+        if len(self.t) < 2:
+            return 0.0
+        bad = np.maximum(self.com_error, self.foot_error) > self.unreachable_m
+        return float(np.count_nonzero(bad) * np.median(np.diff(self.t)))
+
+    def ik_summary(self) -> dict:
+        i_frac = int(np.argmax(self.joint_range_fraction)) if len(self.joint_range_fraction) else 0
+        i_marg = int(np.argmin(self.joint_limit_margin_rad)) if len(self.joint_limit_margin_rad) else 0
+        return {
+            "ik_max_com_error_m": self.max_com_error_m,
+            "ik_max_foot_error_m": self.max_foot_error_m,
+            "ik_unreachable_time_s": self.unreachable_time_s(),
+            "ik_max_joint_range_fraction": float(self.joint_range_fraction[i_frac]) if self.joint_names else 0.0,
+            "ik_max_joint_range_fraction_joint": self.joint_names[i_frac] if self.joint_names else None,
+            "ik_min_joint_limit_margin_rad": float(self.joint_limit_margin_rad[i_marg]) if self.joint_names else 0.0,
+            "ik_min_joint_limit_margin_joint": self.joint_names[i_marg] if self.joint_names else None,
+        }
+
+    def summary(self) -> dict:
+        s = super().summary()
+        s.update(self.ik_summary())
+        return s
+
+
+def simulate_walking_diagram(walking: WalkingDiagram, duration_s: float, progress=None,
+                             realtime_rate: float | None = None):
+    """Simulates a built walking diagram like :func:`~simreg_drake.walk.run_walk` does.
+
+    Returns (WalkResult, the simulator's context).  Proposed to move into
+    walk.py, with ``run_walk`` = this on ``build_walking_diagram(config)``.
+    """
+    config = walking.config
+    if not (isinstance(duration_s, (int, float)) and math.isfinite(duration_s) and duration_s > 0):
+        raise ConfigError(f"duration: must be > 0 s, got {duration_s}")
+    diagram = walking.diagram
+    simulator = Simulator(diagram)
+    context = simulator.get_mutable_context()
+    walking.initialize(context)
+    simulator.get_mutable_integrator().set_maximum_step_size(config.control_period_s)
+    simulator.get_mutable_integrator().set_target_accuracy(1e-8)
+    if realtime_rate:
+        simulator.set_target_realtime_rate(realtime_rate)
+    plant, saturator = walking.system("plant"), walking.system("zmp_saturator")
+    plant_context = plant.GetMyContextFromRoot(context)
+    sat_context = saturator.GetMyContextFromRoot(context)
+    fell = {"value": False}
+
+    def monitor(ctx):
+        s = plant.com_state_output.Eval(plant_context)
+        zmp = saturator.desired_zmp_output.Eval(sat_context)
+        if not np.all(np.isfinite(s)) or math.hypot(s[0] - zmp[0], s[1] - zmp[1]) > FALL_DISTANCE_M:
+            fell["value"] = True
+            return EventStatus.ReachedTermination(diagram, "fell")
+        return EventStatus.Succeeded()
+
+    simulator.set_monitor(monitor)
+    simulator.Initialize()
+    t_wall = time.perf_counter()
+    while context.get_time() < duration_s - 1e-12 and not fell["value"]:
+        status = simulator.AdvanceTo(min(duration_s, context.get_time() + 0.1))
+        if progress is not None:
+            progress(context.get_time())
+        if status.reason() == status.ReturnReason.kReachedTerminationCondition:
+            break
+    wall = time.perf_counter() - t_wall
+    logs = {name: sink.FindLog(context) for name, sink in walking.loggers.items()}
+    t = logs["gait_state"].sample_times()
+    n = len(t)
+    data = {name: log.data().T[:n] for name, log in logs.items()}
+    result = WalkResult(
+        config=config, t=t, reference_com=data["reference_com"], com_state=data["com_state"],
+        simulated_zmp=data["simulated_zmp"], desired_zmp=data["desired_zmp"],
+        foot_targets=data["foot_targets"], foot_positions=data["foot_positions"],
+        gait_state=data["gait_state"], support=data["support"],
+        sim_time=float(context.get_time()), wall_time=wall, fell=fell["value"])
+    if not np.all(np.isfinite(result.com_state)):
+        result.fell = True
+    result.events = extract_events(result.t, result.gait_state)
+    return result, context, data
+
+
+def run_mighty_walk(config: WalkConfig, duration_s: float, meshcat: Meshcat | None = None, progress=None, *,
+                    record: bool = True, realtime_rate: float | None = None) -> MightyWalkResult:
+    """Simulates the pendulum walk for ``duration_s`` s and replays it on mighty.
+
+    The same run as :func:`~simreg_drake.walk.run_walk` (same results and
+    fall test) plus the IK's logs and statistics (:class:`MightyWalkResult`).
+    With a ``meshcat`` the robot and the markers are drawn live; with
+    ``record`` the run is also recorded into the Meshcat's animation and
+    published at the end (save it with :func:`save_recording`).
+    ``realtime_rate`` (e.g. 1.0) slows the simulation down for live viewing.
+    Raises ConfigError for a stride mighty cannot reach.
+    """
+    walking = build_mighty_replay_diagram(config, meshcat)
+    if meshcat is not None and record:
+        walking.visualizer.StartRecording(set_transforms_while_recording=True)
+    base, context, data = simulate_walking_diagram(walking, duration_s, progress, realtime_rate)
+    if meshcat is not None and record:
+        walking.visualizer.StopRecording()
+        walking.visualizer.PublishRecording()
+    ik = walking.system("ik_observer")
+    q_idx, lower, upper = ik.joint_limits()
+    q = data["mighty_positions"]
+    angles = q[:, q_idx]
+    if len(angles):
+        fraction = (angles.max(axis=0) - angles.min(axis=0)) / (upper - lower)
+        margin = np.minimum(angles - lower, upper - angles).min(axis=0)
+    else:
+        fraction = margin = np.zeros(len(q_idx))
+    fields = {f: getattr(base, f) for f in WalkResult.__dataclass_fields__}
+    return MightyWalkResult(
+        **fields, mighty_positions=q, com_error=data["com_error"][:, 0], foot_error=data["foot_error"][:, 0],
+        joint_names=tuple(mighty.JOINT_NAMES) if len(q_idx) == len(mighty.JOINT_NAMES) else (),
+        joint_range_fraction=fraction, joint_limit_margin_rad=margin)
+
+
+def save_recording(meshcat: Meshcat, path: str | Path) -> Path:
+    """Writes the Meshcat scene and its published recording as one offline HTML file.
+
+    The file (``Meshcat.StaticHtml``) embeds meshcat's JavaScript and every
+    mesh, so it opens from disk with no server and no network.
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(meshcat.StaticHtml())
+    return path
