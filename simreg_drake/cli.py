@@ -6,7 +6,7 @@ import math
 import sys
 from pathlib import Path
 
-from .config import READINGS, WalkConfig, dump_config, load_config
+from .config import READINGS, WalkConfig, dump_config, load_config, mighty_walk_config
 from .errors import ConfigError
 from .errors import SimregError
 
@@ -46,13 +46,17 @@ def build_parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
     w = sub.add_parser("walk", help="run the paper's walk headless and write its results")
     w.add_argument("--config", metavar="FILE.yaml", help="configuration (see `simreg-drake config`)")
-    w.add_argument("--model", choices=("pendulum",), default="pendulum",
-                   help="plant: the paper's inverted pendulum (default)")
+    w.add_argument("--model", choices=MODELS, default="pendulum",
+                   help="pendulum: the paper's inverted pendulum (default); mighty: the same walk "
+                        "replayed on the robot mighty by inverse kinematics (writes recording.html)")
+    w.add_argument("--meshcat", action="store_true",
+                   help="serve the live Meshcat view (--model mighty), print its URL, run in real time")
     w.add_argument("--steps", type=_int("--steps"), help="number of steps (default 6)")
     w.add_argument("--stride", type=_float("--stride"), metavar="S", help="stride s in metres (default 0.3)")
     w.add_argument("--reading", choices=READINGS, help="method reading (default modified; see README)")
-    w.add_argument("--duration", type=_float("--duration"), default=5.0, metavar="T",
-                   help="simulated time in seconds (default 5)")
+    w.add_argument("--duration", type=_float("--duration"), default=None, metavar="T",
+                   help="simulated time in seconds (default 5; 8 for --model mighty, whose "
+                        "shorter strides take longer)")
     w.add_argument("--out", default="out", metavar="DIR", help="output folder (default out)")
     w.add_argument("--no-figures", action="store_true", help="skip fig10.png / fig11.png")
     sub.add_parser("config", help="print the default configuration as YAML")
@@ -61,8 +65,16 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+MODELS = ("pendulum", "mighty")
+DEFAULT_DURATION_S = {"pendulum": 5.0, "mighty": 8.0}
+
+
 def _config_from_args(args) -> WalkConfig:
-    cfg = load_config(args.config) if args.config else WalkConfig()
+    model = getattr(args, "model", "pendulum")
+    if args.config:
+        cfg = load_config(args.config)
+    else:
+        cfg = mighty_walk_config() if model == "mighty" else WalkConfig()
     overrides = {}
     if args.steps is not None:
         overrides["steps"] = args.steps
@@ -71,7 +83,11 @@ def _config_from_args(args) -> WalkConfig:
     if args.reading is not None:
         overrides["reading"] = args.reading
     try:
-        return cfg.with_overrides(**overrides)
+        cfg = cfg.with_overrides(**overrides)
+        if model == "mighty":
+            from .mighty_diagram import validate_mighty_config
+            validate_mighty_config(cfg)
+        return cfg
     except ConfigError as e:
         # Name the option the user typed, not only the configuration field.
         option = {"steps": "--steps", "stride_m": "--stride", "reading": "--reading"}
@@ -83,16 +99,54 @@ def _config_from_args(args) -> WalkConfig:
 
 def cmd_walk(args) -> int:
     from .walk import run_walk, terminal_progress, write_outputs
+    if args.duration is None:
+        args.duration = DEFAULT_DURATION_S[args.model]
     if args.duration <= 0:
         raise SimregError(f"--duration: must be > 0 s, got {args.duration}")
+    if args.meshcat and args.model != "mighty":
+        raise SimregError("--meshcat: only with --model mighty")
     cfg = _config_from_args(args)
     out = Path(args.out)
-    result = run_walk(cfg, args.duration, progress=terminal_progress(args.duration))
+    progress = terminal_progress(args.duration)
+    written = ["events.csv", "trajectory.csv", "summary.json"]
+    if args.model == "mighty":
+        result, meshcat = _run_mighty(cfg, args, progress)
+    else:
+        result, meshcat = run_walk(cfg, args.duration, progress=progress), None
     summary = write_outputs(result, out, figures=not args.no_figures)
+    if not args.no_figures:
+        written += ["fig10.png", "fig11.png"]
+    if meshcat is not None:
+        from .mighty_diagram import save_recording
+        save_recording(meshcat, out / "recording.html")
+        written.append("recording.html")
     print(json.dumps(summary, indent=2))
-    print(f"wrote {out}/events.csv, trajectory.csv, summary.json"
-          + ("" if args.no_figures else ", fig10.png, fig11.png"), file=sys.stderr)
+    print(f"wrote {', '.join(f'{out}/{name}' for name in written)}", file=sys.stderr)
+    if args.meshcat and sys.stdin.isatty():
+        input(f"Meshcat still serving at {meshcat.web_url()} (the recording is under Animations); "
+              "press Enter to quit. ")
     return 1 if summary["fell"] else 0
+
+
+def _run_mighty(cfg, args, progress):
+    """The mighty replay, with a Meshcat for the recording (served live with --meshcat)."""
+    import warnings
+
+    from pydrake.geometry import Meshcat
+
+    from .ik_observer import IkUnreachableWarning
+    from .mighty_diagram import run_mighty_walk
+    meshcat = Meshcat()
+    if args.meshcat:
+        print(f"Meshcat: {meshcat.web_url()}", file=sys.stderr)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", IkUnreachableWarning)
+        result = run_mighty_walk(cfg, args.duration, meshcat=meshcat, progress=progress,
+                                 realtime_rate=1.0 if args.meshcat else None)
+    for w in caught:
+        if issubclass(w.category, IkUnreachableWarning):
+            print(f"simreg-drake: warning: {w.message}", file=sys.stderr)
+    return result, meshcat
 
 
 def cmd_config(args) -> int:

@@ -29,6 +29,37 @@ FEET = ("left", "right")
 
 
 @dataclass
+class FullBodyConfig:
+    """Physics and joint servos of mighty in Drake's full dynamics (``--model mighty-dynamic``)."""
+
+    time_step_s: float = 0.001
+    """Discrete MultibodyPlant step (SAP contact solver)."""
+    kp_nm_per_rad: float = 200.0
+    """Joint PD stiffness of every actuator (Drake's PD-controlled actuators)."""
+    kd_nms_per_rad: float = 2.0
+    """Joint PD damping."""
+    friction: float = 1.0
+    """Coulomb friction coefficient (static = dynamic) between soles and ground."""
+    contact_sphere_radius_m: float = 0.002
+    """Point contact: a sphere of this radius at each sole corner, bottom flush with the sole."""
+    contact_threshold_n: float = 2.0
+    """A foot is on the ground when its normal force exceeds this."""
+    fall_height_fraction: float = 0.7
+    """Fallen when the torso is lower than this fraction of its standing height."""
+
+    def validate(self) -> "FullBodyConfig":
+        for name in ("time_step_s", "kp_nm_per_rad", "kd_nms_per_rad", "friction",
+                     "contact_sphere_radius_m", "contact_threshold_n"):
+            _positive(self, f"full_body.{name}", getattr(self, name))
+        if not _finite(self.time_step_s) or self.time_step_s > 0.01:
+            raise ConfigError(f"full_body.time_step_s: must be in (0, 0.01] s, got {self.time_step_s}")
+        v = self.fall_height_fraction
+        if not _finite(v) or not 0.0 < v < 1.0:
+            raise ConfigError(f"full_body.fall_height_fraction: must be in (0, 1), got {v}")
+        return self
+
+
+@dataclass
 class WalkConfig:
     """All parameters of the simulated-regulator walk (section IV defaults)."""
 
@@ -43,6 +74,13 @@ class WalkConfig:
     poles_x: list[float] = field(default_factory=lambda: [-3.0, -6.0, -10.0])
     poles_y: list[float] = field(default_factory=lambda: [-2.5, -25.0, -30.0])
 
+    # --- IP observer (ref. [18]) ---
+    observer_bandwidth_radps: float = 3.0
+    """How fast the IP observer's desired COM is pulled toward the measured
+    COM (critically damped error dynamics, rad/s).  Without effect on the
+    pendulum plant, where both agree; on the full body a slow pull keeps
+    the servo's sag from feeding back into the desired COM."""
+
     # --- foot planner (eq. 6-8) ---
     lambda_x: float = 2.0
     lambda_y: float = 3.0
@@ -50,6 +88,10 @@ class WalkConfig:
     """Eq. (8) smoothing constant (m^2): sqrt(a) is the corner's rounding."""
     inner_boundary_offset_m: float = 0.07
     """Eq. (8) y-bar: inner boundary of the swing foot = pivot y +- this."""
+
+    max_foot_lag_m: float = 0.0
+    """Beyond the paper: the kicking foot's x target never trails the COM by
+    more than this (m), so a real leg can reach it; 0 disables (the paper)."""
 
     # --- swing foot (eq. 9-10) and the foot-target filter ---
     swing_height_m: float = 0.01
@@ -73,6 +115,9 @@ class WalkConfig:
     foot_y_m: float = 0.045
     """Initial feet at (0, +foot_y) left and (0, -foot_y) right."""
     initial_com_m: list[float] = field(default_factory=lambda: [0.0, 0.0])
+
+    # --- full-body dynamics (--model mighty-dynamic only) ---
+    full_body: FullBodyConfig = field(default_factory=FullBodyConfig)
 
     # --- sampling ---
     control_period_s: float = 0.001
@@ -103,6 +148,11 @@ class WalkConfig:
                 raise ConfigError(f"{name}: must be > 1 (eq. 6), got {v}")
         _positive(self, "a_m2")
         _positive(self, "inner_boundary_offset_m")
+        v = self.observer_bandwidth_radps
+        if not _finite(v) or v < 0:
+            raise ConfigError(f"observer_bandwidth_radps: must be >= 0 rad/s, got {v}")
+        if not _finite(self.max_foot_lag_m) or self.max_foot_lag_m < 0:
+            raise ConfigError(f"max_foot_lag_m: must be >= 0 m (0 disables), got {self.max_foot_lag_m}")
         v = self.swing_height_m
         if not _finite(v) or v < 0:
             raise ConfigError(f"swing_height_m: must be >= 0 m, got {v}")
@@ -130,6 +180,9 @@ class WalkConfig:
         v = self.control_period_s
         if not _finite(v) or not 0.0 < v <= 0.01:
             raise ConfigError(f"control_period_s: must be in (0, 0.01] s, got {v}")
+        if not isinstance(self.full_body, FullBodyConfig):
+            raise ConfigError(f"full_body: must be a mapping of FullBodyConfig fields, got {self.full_body!r}")
+        self.full_body.validate()
         return self
 
     def with_overrides(self, **kwargs) -> "WalkConfig":
@@ -145,11 +198,16 @@ def mighty_walk_config() -> WalkConfig:
 
     mighty's sole reaches 0.0564 m to the toe, 0.0426 m to the heel and
     0.036 m to each side of the ankle; the ankles stand 0.042 m either side
-    of the midline.  With the COM at 0.27 m each leg reaches about 0.1 m
-    ahead of the hip, so the stride is 0.12 m (legs reach 0.1 - 0.15 m).
+    of the midline.  The hip extension limit (-30 deg) is what bounds the
+    stride: the rear sole must stay reachable while the COM passes over the
+    front foot.  The COM is lowered to 0.26 m (the paper's pendulum: 0.27 m)
+    so that a 0.1 m stride keeps 0.1 rad of joint-limit margin, and the
+    lifted foot is drawn along once it trails the COM by 0.08 m
+    (``max_foot_lag_m``).
     """
     return WalkConfig(sole_toe_m=0.0564, sole_heel_m=0.0426, sole_side_m=0.036, foot_y_m=0.042,
-                      inner_boundary_offset_m=0.072, stride_m=0.12).validate()
+                      inner_boundary_offset_m=0.072, stride_m=0.1, com_height_m=0.26,
+                      max_foot_lag_m=0.08).validate()
 
 
 def _finite(v) -> bool:
@@ -159,8 +217,8 @@ def _finite(v) -> bool:
         return False
 
 
-def _positive(cfg, name):
-    v = getattr(cfg, name)
+def _positive(cfg, name, value=None):
+    v = getattr(cfg, name) if value is None else value
     if not _finite(v) or v <= 0:
         raise ConfigError(f"{name}: must be > 0, got {v}")
 
@@ -206,7 +264,8 @@ def load_config_text(text: str, source: str = "<string>") -> WalkConfig:
         try:
             yaml_load_typed(schema=WalkConfig, data=yaml.safe_dump({key: value}))
         except Exception:
-            expected = {int: "an integer", float: "a number", str: "a string"}.get(
+            expected = {int: "an integer", float: "a number", str: "a string",
+                        FullBodyConfig: f"a mapping of {sorted(FullBodyConfig.__dataclass_fields__)}"}.get(
                 fields[key].type, "a list of numbers")
             raise ConfigError(f"{key}: must be {expected}, got {value!r}") from None
     cfg = yaml_load_typed(schema=WalkConfig, data=text)

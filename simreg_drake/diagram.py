@@ -71,7 +71,7 @@ def add_walking_controller(builder: DiagramBuilder, config: WalkConfig, com_stat
         "foot_target_hold", ZeroOrderHold(config.control_period_s, 4))
     s["foot_filter"] = builder.AddNamedSystem("foot_filter", FootTargetFilter(config.filter_tau_s, 4))
     s["swing_foot"] = builder.AddNamedSystem("swing_foot", SwingFootTrajectory(config))
-    s["ip_observer"] = builder.AddNamedSystem("ip_observer", IpObserver(config))
+    s["ip_observer"] = builder.AddNamedSystem("ip_observer", IpObserver(config, config.observer_bandwidth_radps))
 
     reg, sat, gait = s["simulated_regulator"], s["zmp_saturator"], s["gait_transition"]
     plan, hold, filt, swing, obs = (s[n] for n in ("foot_planner", "foot_target_hold", "foot_filter",

@@ -17,28 +17,34 @@ _ID = re.compile(r"\b(digraph _|cluster|s)(\d+)")
 
 
 def normalized_graphviz(diagram, max_depth: int = 1) -> str:
-    """``diagram.GetGraphvizString`` with Drake's system ids renumbered 1, 2, ... by appearance."""
+    """``diagram.GetGraphvizString`` with Drake's system ids renumbered 1, 2, ... by appearance
+    and the edges sorted, so the text depends only on the Diagram's structure."""
     text = diagram.GetGraphvizString(max_depth=max_depth)
     ids: dict[str, str] = {}
 
     def renumber(m):
         ids.setdefault(m.group(2), str(len(ids) + 1))
         return m.group(1) + ids[m.group(2)]
-    return _ID.sub(renumber, text)
+    lines = _ID.sub(renumber, text).splitlines()
+    # Drake lists the edges in hash order: sort them where they stand.
+    edges = [i for i, line in enumerate(lines) if " -> " in line]
+    for i, line in zip(edges, sorted(lines[i] for i in edges)):
+        lines[i] = line
+    return "\n".join(lines) + "\n"
 
 
 def model_diagrams() -> dict:
     """Name -> built Diagram of every model the command line offers."""
     from .config import WalkConfig
     from .diagram import build_walking_diagram
-    diagrams = {"pendulum": build_walking_diagram(WalkConfig(), with_loggers=False).diagram}
-    try:
-        from .config import mighty_walk_config
-        from .mighty_diagram import build_mighty_replay_diagram
-    except ImportError:  # the mighty replay is optional while it is being built
-        return diagrams
-    diagrams["mighty"] = build_mighty_replay_diagram(mighty_walk_config()).diagram
-    return diagrams
+    from .config import mighty_walk_config
+    from .full_body import build_mighty_dynamic_diagram
+    from .mighty_diagram import build_mighty_replay_diagram
+    return {
+        "pendulum": build_walking_diagram(WalkConfig(), with_loggers=False).diagram,
+        "mighty": build_mighty_replay_diagram(mighty_walk_config(), with_loggers=False).diagram,
+        "mighty-dynamic": build_mighty_dynamic_diagram(mighty_walk_config(), with_loggers=False).diagram,
+    }
 
 
 def dot_digest(dot: str) -> str:

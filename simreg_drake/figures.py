@@ -61,6 +61,8 @@ def _save(fig, path: Path) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".png", dir=path.parent)
     os.close(fd)
+    from .walk import file_mode
+    os.chmod(tmp, file_mode())
     try:
         fig.savefig(tmp, dpi=110)
         os.replace(tmp, path)

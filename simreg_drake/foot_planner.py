@@ -17,17 +17,30 @@ def plan_kicking_foot(config: WalkConfig, com, zmp_sim, zmp_des, pivot_xy, foot_
     boundary y-bar = y_S +- inner_boundary_offset_m by eq. (8) (+ for the
     left leg, - for the right).  Eq. (8) acts only when a lateral step is
     commanded: applied to a held foot it would push it outward every tick.
+    With ``max_foot_lag_m`` > 0 (not in the paper; mighty's legs need it)
+    the x target is never more than that behind the COM.
     """
-    x = step_target(config.lambda_x, zmp_sim[0], pivot_xy[0], foot_xy[0], iota(com[0], zmp_sim[0], zmp_des[0]))
-    iota_y = iota(com[1], zmp_sim[1], zmp_des[1])
+    return np.array(_plan_xy(config, float(com[0]), float(com[1]), float(zmp_sim[0]), float(zmp_sim[1]),
+                             float(zmp_des[0]), float(zmp_des[1]), float(pivot_xy[0]), float(pivot_xy[1]),
+                             float(foot_xy[0]), float(foot_xy[1]), kicking_left))
+
+
+def _plan_xy(config, cx, cy, sx, sy, dx, dy, px, py, fx, fy, kicking_left):
+    """:func:`plan_kicking_foot` on plain floats (com, simulated ZMP, desired ZMP, pivot, foot)."""
+    x = step_target(config.lambda_x, sx, px, fx, iota(cx, sx, dx))
+    if config.max_foot_lag_m > 0.0:
+        # Beyond the paper: a leg reaches only so far behind the hip, so a
+        # held kicking foot is drawn along once the COM leaves it that far behind.
+        x = max(x, cx - config.max_foot_lag_m)
+    iota_y = iota(cy, sy, dy)
     if iota_y < 0.0:
         sign = 1.0 if kicking_left else -1.0
-        y_prime = step_target(config.lambda_y, zmp_sim[1], pivot_xy[1], foot_xy[1], iota_y)
-        y_bar = pivot_xy[1] + sign * config.inner_boundary_offset_m
+        y_prime = step_target(config.lambda_y, sy, py, fy, iota_y)
+        y_bar = py + sign * config.inner_boundary_offset_m
         y = self_collision_transform(y_prime, y_bar, config.a_m2, sign)
     else:
-        y = foot_xy[1]
-    return np.array([x, y])
+        y = fy
+    return x, y
 
 
 class FootPlanner(LeafSystem):
@@ -64,13 +77,16 @@ class FootPlanner(LeafSystem):
                 self.gait_state_input, self.filtered_foot_positions_input)})
 
     def _calc_foot_targets(self, context, output):
-        g = self.gait_state_input.Eval(context)
-        targets = g[gs.LEFT_X:gs.RIGHT_Y + 1].copy()
+        g = self.gait_state_input.Eval(context).tolist()
+        targets = g[gs.LEFT_X:gs.RIGHT_Y + 1]
         if gs.is_single(g):
             k = gs.kicking(g)
-            feet = self.filtered_foot_positions_input.Eval(context)
-            targets[2 * k:2 * k + 2] = plan_kicking_foot(
-                self._cfg, self.com_state_input.Eval(context)[0:2], self.simulated_zmp_input.Eval(context),
-                self.desired_zmp_input.Eval(context), gs.foot_xy(g, gs.pivot(g)), feet[2 * k:2 * k + 2],
-                kicking_left=(k == gs.LEFT))
+            p = 1 - k
+            feet = self.filtered_foot_positions_input.Eval(context).tolist()
+            com = self.com_state_input.Eval(context).tolist()
+            sx, sy = self.simulated_zmp_input.Eval(context).tolist()
+            dx, dy = self.desired_zmp_input.Eval(context).tolist()
+            targets[2 * k:2 * k + 2] = _plan_xy(
+                self._cfg, com[0], com[1], sx, sy, dx, dy, g[gs.LEFT_X + 2 * p], g[gs.LEFT_Y + 2 * p],
+                feet[2 * k], feet[2 * k + 1], k == gs.LEFT)
         output.SetFromVector(targets)

@@ -1,11 +1,13 @@
 """Coupled support-state / goal-state transition (section III, eq. 11)."""
 
+import math
+
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from . import gait_state as gs
 from .config import WalkConfig
-from .kernels import landing_radius, point_in_polygon, sole_polygon, swing_progress
+from .kernels import inside_edges, landing_radius, sole_edges, swing_progress
 from .zmp_saturator import SUPPORT_SIZE
 
 
@@ -101,60 +103,70 @@ class GaitTransition(LeafSystem):
         return gs.is_single(g) and self._progress(g, feet) >= 1.0
 
     # ---------------------------------------------------------------- outputs
+    # The 1 kHz calcs read the state once as a list of floats (numpy scalars
+    # cost more than the arithmetic here) and write only what changes.
     def _calc_reference_com(self, context, output):
-        g = context.get_discrete_state(self._state_index).get_value()
-        ref = g[gs.REF_X:gs.REF_Y + 1].copy()
-        if self._modified and gs.is_single(g) and g[gs.STAGE] == gs.WALKING:
-            theta = self._progress(g, self.filtered_foot_positions_input.Eval(context))
-            ref[1] = (1.0 - theta) * g[gs.REF_Y] + theta * g[gs.KICK0_Y]
-        output.SetFromVector(ref)
+        g = context.get_discrete_state(self._state_index).get_value().tolist()
+        ref_y = g[gs.REF_Y]
+        if self._modified and g[gs.PHASE] > 0.5 and g[gs.STAGE] == gs.WALKING:
+            theta = self._progress(g, self.filtered_foot_positions_input.Eval(context).tolist())
+            ref_y = (1.0 - theta) * g[gs.REF_Y] + theta * g[gs.KICK0_Y]
+        output.SetFromVector((g[gs.REF_X], ref_y))
 
     def _calc_support(self, context, output):
-        g = context.get_discrete_state(self._state_index).get_value()
+        g = context.get_discrete_state(self._state_index).get_value().tolist()
         left, right = gs.grounded(g)
-        output.SetFromVector(np.concatenate([g[gs.LEFT_X:gs.RIGHT_Y + 1], [float(left), float(right)]]))
+        output.SetFromVector(g[gs.LEFT_X:gs.RIGHT_Y + 1] + [float(left), float(right)])
 
     def _calc_touchdown(self, context, output):
-        g = context.get_discrete_state(self._state_index).get_value()
-        output.SetAtIndex(0, 1.0 if self._lands(g, self.filtered_foot_positions_input.Eval(context)) else 0.0)
+        g = context.get_discrete_state(self._state_index).get_value().tolist()
+        lands = gs.is_single(g) and self._lands(g, self.filtered_foot_positions_input.Eval(context).tolist())
+        output.SetAtIndex(0, 1.0 if lands else 0.0)
 
     # ----------------------------------------------------------------- update
     def _update(self, context, discrete_state):
-        g = context.get_discrete_state(self._state_index).get_value().copy()
+        # discrete_state arrives holding the current state: a tick that changes
+        # nothing (most of them) returns without writing.
+        g = context.get_discrete_state(self._state_index).get_value().tolist()
         c = self._cfg
-        feet = self.filtered_foot_positions_input.Eval(context)
         if gs.is_single(g):
-            if self._lands(g, feet):
-                k = gs.kicking(g)
-                g[gs.LEFT_X + 2 * k:gs.LEFT_X + 2 * k + 2] = feet[2 * k:2 * k + 2]
-                g[gs.PHASE] = gs.DOUBLE
-                g[gs.PIVOT] = k
-                g[gs.STEPS_DONE] += 1
-                if g[gs.STEPS_DONE] < c.steps:
-                    self._set_walking_reference(g)
+            feet = self.filtered_foot_positions_input.Eval(context).tolist()
+            if not self._lands(g, feet):
+                return
+            k = gs.kicking(g)
+            g[gs.LEFT_X + 2 * k:gs.LEFT_X + 2 * k + 2] = feet[2 * k:2 * k + 2]
+            g[gs.PHASE] = gs.DOUBLE
+            g[gs.PIVOT] = k
+            g[gs.STEPS_DONE] += 1
+            if g[gs.STEPS_DONE] < c.steps:
+                self._set_walking_reference(g)
+            else:
+                mid_x, mid_y = 0.5 * (g[gs.LEFT_X] + g[gs.RIGHT_X]), 0.5 * (g[gs.LEFT_Y] + g[gs.RIGHT_Y])
+                if self._modified:
+                    g[gs.STAGE] = gs.STOPPING
+                    g[gs.REF_X], g[gs.REF_Y] = mid_x, g[gs.LEFT_Y + 2 * k]
                 else:
-                    mid = 0.5 * (g[gs.LEFT_X:gs.LEFT_Y + 1] + g[gs.RIGHT_X:gs.RIGHT_Y + 1])
-                    if self._modified:
-                        g[gs.STAGE] = gs.STOPPING
-                        g[gs.REF_X], g[gs.REF_Y] = mid[0], g[gs.LEFT_Y + 2 * k]
-                    else:
-                        g[gs.STAGE] = gs.SETTLED
-                        g[gs.REF_X], g[gs.REF_Y] = mid
+                    g[gs.STAGE] = gs.SETTLED
+                    g[gs.REF_X], g[gs.REF_Y] = mid_x, mid_y
         elif g[gs.STAGE] == gs.WALKING:
             p = gs.pivot(g)
-            sole = sole_polygon(gs.foot_xy(g, p), *self._sole)
+            sole = sole_edges(g[gs.LEFT_X + 2 * p], g[gs.LEFT_Y + 2 * p], *self._sole)
             # A step is needed only while eq. (11) puts the reference outside the
             # pivot sole ("locating ref p_G out of the supporting region on
             # purpose"); otherwise the pivot alone can hold the COM there.
-            if (point_in_polygon(sole, self.desired_zmp_input.Eval(context))
-                    and not point_in_polygon(sole, g[gs.REF_X:gs.REF_Y + 1])):
-                k = 1 - p
-                g[gs.PHASE] = gs.SINGLE
-                g[gs.KICK0_X:gs.KICK0_Y + 1] = gs.foot_xy(g, k)
-                g[gs.RADIUS] = landing_radius(g[gs.LEFT_X + 2 * p], g[gs.LEFT_X + 2 * k], c.stride_m)
+            zx, zy = self.desired_zmp_input.Eval(context).tolist()
+            if not (inside_edges(sole, zx, zy) and not inside_edges(sole, g[gs.REF_X], g[gs.REF_Y])):
+                return
+            k = 1 - p
+            g[gs.PHASE] = gs.SINGLE
+            g[gs.KICK0_X:gs.KICK0_Y + 1] = g[gs.LEFT_X + 2 * k:gs.LEFT_X + 2 * k + 2]
+            g[gs.RADIUS] = landing_radius(g[gs.LEFT_X + 2 * p], g[gs.LEFT_X + 2 * k], c.stride_m)
         elif g[gs.STAGE] == gs.STOPPING:
-            comdot = self.com_state_input.Eval(context)[2:4]
-            if np.hypot(*comdot) < c.settle_speed_mps:
-                g[gs.STAGE] = gs.SETTLED
-                g[gs.REF_X:gs.REF_Y + 1] = 0.5 * (g[gs.LEFT_X:gs.LEFT_Y + 1] + g[gs.RIGHT_X:gs.RIGHT_Y + 1])
+            vx, vy = self.com_state_input.Eval(context).tolist()[2:4]
+            if not math.hypot(vx, vy) < c.settle_speed_mps:
+                return
+            g[gs.STAGE] = gs.SETTLED
+            g[gs.REF_X], g[gs.REF_Y] = 0.5 * (g[gs.LEFT_X] + g[gs.RIGHT_X]), 0.5 * (g[gs.LEFT_Y] + g[gs.RIGHT_Y])
+        else:
+            return
         discrete_state.get_mutable_vector(self._state_index).SetFromVector(g)

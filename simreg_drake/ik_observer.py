@@ -351,10 +351,16 @@ class IkObserver(LeafSystem):
         elif grounded[0] and not grounded[1]:
             w[12:15] = self._swing_weight  # the right sole swings
         tol_ori = self._tol / self._ori_len
+        previous = math.inf
         for it in range(self._max_iter + 1):
             e, com_err, foot_err, ori_err = self._task_residual(q, com_d, feet_d)
             if (com_err < self._tol and foot_err < self._tol and ori_err < tol_ori) or it == self._max_iter:
                 break
+            # Stalled on an unreachable target: more iterations this tick gain nothing.
+            cost = float(np.linalg.norm(e * w))
+            if cost > 0.99 * previous:
+                break
+            previous = cost
             J = self._task_jacobian()
             dv = self._dls_step(q, J, e, w)
             q_new = self._integrate(q, dv)

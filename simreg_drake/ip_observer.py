@@ -1,12 +1,13 @@
 """IP observer: the desired COM equivalent to the desired ZMP (the paper's ref. [18])."""
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.primitives import AffineSystem, Demultiplexer, Multiplexer
 
 from .config import WalkConfig
 
 
-class IpObserver(LeafSystem):
+class IpObserver(Diagram):
     """Desired COM d p_G whose pendulum dynamics realise the desired ZMP.
 
     Continuous state [x, y, xdot, ydot] (m, m/s, world) integrating
@@ -34,25 +35,46 @@ class IpObserver(LeafSystem):
     def __init__(self, config: WalkConfig, observer_bandwidth_radps: float = 20.0):
         super().__init__()
         config.validate()
-        self._omega2 = config.gravity_mps2 / config.com_height_m
-        self._lp = self._omega2 + observer_bandwidth_radps ** 2
-        self._lv = 2.0 * observer_bandwidth_radps
+        self._omega2 = w2 = config.gravity_mps2 / config.com_height_m
+        self._lp = lp = self._omega2 + observer_bandwidth_radps ** 2
+        self._lv = lv = 2.0 * observer_bandwidth_radps
+        self._bandwidth = float(observer_bandwidth_radps)
         self._z = config.com_height_m
         x0, y0 = config.initial_com_m
-        self._state_index = self.DeclareContinuousState(BasicVector([x0, y0, 0.0, 0.0]), 2, 2, 0)
-        self.desired_zmp_input = self.DeclareVectorInputPort("desired_zmp", 2)
-        self.com_state_input = self.DeclareVectorInputPort("com_state", 4)
-        self.desired_com_state_output = self.DeclareStateOutputPort("desired_com_state", self._state_index)
-        self.desired_com_output = self.DeclareVectorOutputPort(
-            "desired_com", 3, self._calc_desired_com, prerequisites_of_calc={self.xc_ticket()})
+        # Linear in the state s = [p_d, v_d] and the input u = [d p_Z, p_m, v_m]:
+        # a C++ AffineSystem with outputs [s, p_d x, p_d y, z], split by a Demultiplexer.
+        A = np.zeros((4, 4))
+        A[0, 2] = A[1, 3] = 1.0
+        A[2, 0] = A[3, 1] = w2 - lp
+        A[2, 2] = A[3, 3] = -lv
+        B = np.zeros((4, 6))
+        B[2, 0] = B[3, 1] = -w2
+        B[2, 2] = B[3, 3] = lp
+        B[2, 4] = B[3, 5] = lv
+        C = np.zeros((7, 4))
+        C[0:4, 0:4] = np.eye(4)
+        C[4, 0] = C[5, 1] = 1.0
+        y0_out = np.zeros(7)
+        y0_out[6] = self._z
+        builder = DiagramBuilder()
+        self.dynamics = builder.AddNamedSystem(
+            "dynamics", AffineSystem(A, B, np.zeros(4), C, np.zeros((7, 6)), y0_out))
+        self.dynamics.configure_default_state([x0, y0, 0.0, 0.0])
+        inputs = builder.AddNamedSystem("inputs", Multiplexer([2, 4]))
+        outputs = builder.AddNamedSystem("outputs", Demultiplexer([4, 3]))
+        builder.Connect(inputs.get_output_port(), self.dynamics.get_input_port())
+        builder.Connect(self.dynamics.get_output_port(), outputs.get_input_port())
+        builder.ExportInput(inputs.get_input_port(0), "desired_zmp")
+        builder.ExportInput(inputs.get_input_port(1), "com_state")
+        builder.ExportOutput(outputs.get_output_port(0), "desired_com_state")
+        builder.ExportOutput(outputs.get_output_port(1), "desired_com")
+        builder.BuildInto(self)
+        self.desired_zmp_input = self.GetInputPort("desired_zmp")
+        self.com_state_input = self.GetInputPort("com_state")
+        self.desired_com_state_output = self.GetOutputPort("desired_com_state")
+        self.desired_com_output = self.GetOutputPort("desired_com")
 
-    def DoCalcTimeDerivatives(self, context, derivatives):
-        s = context.get_continuous_state_vector().CopyToVector()
-        m = self.com_state_input.Eval(context)
-        zmp = self.desired_zmp_input.Eval(context)
-        acc = self._omega2 * (s[0:2] - zmp) + self._lp * (m[0:2] - s[0:2]) + self._lv * (m[2:4] - s[2:4])
-        derivatives.get_mutable_vector().SetFromVector(np.concatenate([s[2:4], acc]))
-
-    def _calc_desired_com(self, context, output):
-        s = context.get_continuous_state_vector().CopyToVector()
-        output.SetFromVector([s[0], s[1], self._z])
+    @property
+    def observer_bandwidth_radps(self) -> float:
+        """w_o (rad/s): the observer error decays as (1 + w_o t) exp(-w_o t)."""
+        return self._bandwidth

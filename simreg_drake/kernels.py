@@ -46,6 +46,11 @@ def sole_polygon(foot_xy, toe: float, heel: float, side: float) -> np.ndarray:
     return np.array([[x + toe, y - side], [x + toe, y + side], [x - heel, y + side], [x - heel, y - side]])
 
 
+def sole_edges(x: float, y: float, toe: float, heel: float, side: float) -> tuple:
+    """:func:`polygon_edges` of :func:`sole_polygon` around (x, y), without numpy."""
+    return polygon_edges(((x + toe, y - side), (x + toe, y + side), (x - heel, y + side), (x - heel, y - side)))
+
+
 def convex_hull(points) -> np.ndarray:
     """Convex hull of 2-D points, CCW, without collinear vertices (Andrew's monotone chain)."""
     pts = sorted(set((float(p[0]), float(p[1])) for p in points))
@@ -69,22 +74,14 @@ def convex_hull(points) -> np.ndarray:
 
 def signed_distance_outside(poly: np.ndarray, q) -> float:
     """Distance (m) from q to the convex polygon, 0 inside (negative never returned)."""
-    nearest = project_to_polygon(poly, q)
-    return float(math.hypot(q[0] - nearest[0], q[1] - nearest[1]))
+    qx, qy = float(q[0]), float(q[1])
+    nx, ny = project_edges(polygon_edges(poly), qx, qy)
+    return math.hypot(qx - nx, qy - ny)
 
 
 def point_in_polygon(poly: np.ndarray, q, tol: float = 1e-12) -> bool:
     """True when q is inside the CCW convex polygon or within tol (m) of its boundary."""
-    n = len(poly)
-    qx, qy = float(q[0]), float(q[1])
-    for i in range(n):
-        ax, ay = poly[i]
-        bx, by = poly[(i + 1) % n]
-        ex, ey = bx - ax, by - ay
-        # Signed distance of q to the edge's supporting line, positive inside.
-        if (ex * (qy - ay) - ey * (qx - ax)) < -tol * math.hypot(ex, ey):
-            return False
-    return True
+    return inside_edges(polygon_edges(poly), float(q[0]), float(q[1]), tol)
 
 
 def project_to_polygon(poly: np.ndarray, q) -> np.ndarray:
@@ -94,20 +91,49 @@ def project_to_polygon(poly: np.ndarray, q) -> np.ndarray:
     region" (Fig. 3) read as the Euclidean nearest point: the feasible COM
     acceleration omega^2 (p - p_Z) nearest to the simulated one.
     """
-    q = np.asarray(q, dtype=float)
-    if point_in_polygon(poly, q, tol=0.0):
-        return q.copy()
-    best, best_d2 = None, math.inf
-    n = len(poly)
+    return np.array(project_edges(polygon_edges(poly), float(q[0]), float(q[1])))
+
+
+# Plain-float forms of the two functions above, for the 1 kHz systems: a
+# polygon is prepared once into its edges (tuples of floats) and then tested
+# or projected on without numpy (numpy's per-call overhead dominates on
+# 2-vectors).  Same arithmetic, same edge order, so the same results.
+
+
+def polygon_edges(poly) -> tuple:
+    """Edges (a_x, a_y, e_x, e_y, |e|^2, |e|) of a CCW polygon, e = next vertex - a (m)."""
+    pts = [(float(p[0]), float(p[1])) for p in poly]
+    n = len(pts)
+    edges = []
     for i in range(n):
-        a = poly[i]
-        ab = poly[(i + 1) % n] - a
-        denom = float(ab @ ab)
-        t = 0.0 if denom == 0.0 else min(1.0, max(0.0, float((q - a) @ ab) / denom))
-        c = a + t * ab
-        d2 = float((q - c) @ (q - c))
+        ax, ay = pts[i]
+        bx, by = pts[(i + 1) % n]
+        ex, ey = bx - ax, by - ay
+        edges.append((ax, ay, ex, ey, ex * ex + ey * ey, math.hypot(ex, ey)))
+    return tuple(edges)
+
+
+def inside_edges(edges: tuple, qx: float, qy: float, tol: float = 1e-12) -> bool:
+    """:func:`point_in_polygon` on prepared edges (:func:`polygon_edges`)."""
+    for ax, ay, ex, ey, _, length in edges:
+        # Signed distance of q to the edge's supporting line, positive inside.
+        if (ex * (qy - ay) - ey * (qx - ax)) < -tol * length:
+            return False
+    return True
+
+
+def project_edges(edges: tuple, qx: float, qy: float) -> tuple[float, float]:
+    """:func:`project_to_polygon` on prepared edges: the nearest (x, y) as floats."""
+    if inside_edges(edges, qx, qy, 0.0):
+        return qx, qy
+    best, best_d2 = None, math.inf
+    for ax, ay, ex, ey, denom, _ in edges:
+        t = 0.0 if denom == 0.0 else min(1.0, max(0.0, ((qx - ax) * ex + (qy - ay) * ey) / denom))
+        cx, cy = ax + t * ex, ay + t * ey
+        dx, dy = qx - cx, qy - cy
+        d2 = dx * dx + dy * dy
         if d2 < best_d2:
-            best, best_d2 = c, d2
+            best, best_d2 = (cx, cy), d2
     return best
 
 

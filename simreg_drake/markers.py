@@ -216,3 +216,99 @@ class WalkMarkers(LeafSystem):
     def delete(self) -> None:
         """Removes every marker from the Meshcat scene."""
         self._meshcat.Delete(self._prefix)
+
+
+# ----------------------------------------------------------------------------
+# Reading a Meshcat.StaticHtml() file back (checks and tests)
+
+
+def _unpack(buf: bytes, i: int):
+    """One msgpack value from buf at i: (value, next index). Ext values come back as (code, bytes)."""
+    b = buf[i]
+    i += 1
+    if b <= 0x7F:
+        return b, i
+    if b >= 0xE0:
+        return b - 0x100, i
+    if 0x80 <= b <= 0x8F:
+        return _unpack_map(buf, i, b & 0x0F)
+    if 0x90 <= b <= 0x9F:
+        return _unpack_array(buf, i, b & 0x0F)
+    if 0xA0 <= b <= 0xBF:
+        n = b & 0x1F
+        return buf[i:i + n].decode("utf-8"), i + n
+    if b == 0xC0:
+        return None, i
+    if b in (0xC2, 0xC3):
+        return b == 0xC3, i
+    if b in (0xC4, 0xC5, 0xC6):  # bin 8/16/32
+        size = {0xC4: 1, 0xC5: 2, 0xC6: 4}[b]
+        n = int.from_bytes(buf[i:i + size], "big")
+        i += size
+        return bytes(buf[i:i + n]), i + n
+    if b in (0xC7, 0xC8, 0xC9):  # ext 8/16/32
+        size = {0xC7: 1, 0xC8: 2, 0xC9: 4}[b]
+        n = int.from_bytes(buf[i:i + size], "big")
+        i += size
+        return (buf[i], bytes(buf[i + 1:i + 1 + n])), i + 1 + n
+    if b == 0xCA:
+        return float(np.frombuffer(buf[i:i + 4], ">f4")[0]), i + 4
+    if b == 0xCB:
+        return float(np.frombuffer(buf[i:i + 8], ">f8")[0]), i + 8
+    if 0xCC <= b <= 0xCF:  # uint 8..64
+        size = 1 << (b - 0xCC)
+        return int.from_bytes(buf[i:i + size], "big"), i + size
+    if 0xD0 <= b <= 0xD3:  # int 8..64
+        size = 1 << (b - 0xD0)
+        return int.from_bytes(buf[i:i + size], "big", signed=True), i + size
+    if 0xD4 <= b <= 0xD8:  # fixext 1..16
+        n = 1 << (b - 0xD4)
+        return (buf[i], bytes(buf[i + 1:i + 1 + n])), i + 1 + n
+    if b in (0xD9, 0xDA, 0xDB):  # str 8/16/32
+        size = {0xD9: 1, 0xDA: 2, 0xDB: 4}[b]
+        n = int.from_bytes(buf[i:i + size], "big")
+        i += size
+        return buf[i:i + n].decode("utf-8"), i + n
+    if b in (0xDC, 0xDD):
+        size = 2 if b == 0xDC else 4
+        return _unpack_array(buf, i + size, int.from_bytes(buf[i:i + size], "big"))
+    if b in (0xDE, 0xDF):
+        size = 2 if b == 0xDE else 4
+        return _unpack_map(buf, i + size, int.from_bytes(buf[i:i + size], "big"))
+    raise ValueError(f"msgpack: unknown type byte 0x{b:02x} at {i - 1}")
+
+
+def _unpack_array(buf, i, n):
+    out = []
+    for _ in range(n):
+        v, i = _unpack(buf, i)
+        out.append(v)
+    return out, i
+
+
+def _unpack_map(buf, i, n):
+    out = {}
+    for _ in range(n):
+        k, i = _unpack(buf, i)
+        v, i = _unpack(buf, i)
+        out[k if not isinstance(k, list) else tuple(k)] = v
+    return out, i
+
+
+def static_html_commands(html: str) -> list[dict]:
+    """The Meshcat commands embedded in a ``Meshcat.StaticHtml()`` page, in order.
+
+    Each is a dict such as ``{"type": "set_transform", "path": ...,
+    "matrix": [16 floats, column-major]}``, ``set_object``,
+    ``set_property`` (``property``, ``value``) or ``set_animation``
+    (``animations``: per path, the recorded tracks).  Reads the page's
+    base64 msgpack ``data:`` URLs; no network, no browser.
+    """
+    import base64
+    import re
+
+    commands = []
+    for payload in re.findall(r'fetch\("data:application/octet-binary;base64,([A-Za-z0-9+/=]+)"\)', html):
+        value, _ = _unpack(base64.b64decode(payload), 0)
+        commands.append(value)
+    return commands

@@ -9,7 +9,6 @@ Drake's ``MultibodyPositionToGeometryPose`` poses mighty's geometry in a
 
 from __future__ import annotations
 
-import functools
 import math
 import time
 from dataclasses import dataclass, field
@@ -27,7 +26,7 @@ from . import mighty
 from .config import WalkConfig
 from .diagram import LOGGED_PORTS, WalkingDiagram, add_walking_controller
 from .errors import ConfigError
-from .ik_observer import IkObserver, make_mighty_plant
+from .ik_observer import IkObserver
 from .markers import WalkMarkers
 from .pendulum_plant import InvertedPendulumPlant
 from .walk import FALL_DISTANCE_M, WalkResult, extract_events
@@ -47,15 +46,20 @@ REACH_TOLERANCE_M = 1e-4
 # What mighty's legs reach
 
 
-@functools.lru_cache(maxsize=32)
-def _stride_limit(com_height_m: float, foot_y_m: float) -> float:
-    ik = IkObserver(WalkConfig(com_height_m=com_height_m, foot_y_m=foot_y_m), max_iterations=60,
-                    tolerance_m=1e-7)
+_STRIDE_LIMITS: dict = {}
+"""mighty_stride_limit_m's results by (COM height, foot y)."""
+
+
+def _stride_limit(config: WalkConfig) -> float:
+    ik = IkObserver(config, max_iterations=60, tolerance_m=1e-7)
+    h, y = config.com_height_m, config.foot_y_m
     q = ik.initial_positions()
 
     def reach(q, s):
-        feet = [-0.5 * s, foot_y_m, 0.0, 0.5 * s, -foot_y_m, 0.0]
-        q, com_err, foot_err, ori_err = ik.solve(q, [0.0, 0.0, com_height_m], feet)
+        # The walk brings the COM over the front sole before the rear foot
+        # leaves the ground, so the rear leg must reach a full stride behind it.
+        feet = [-s, y, 0.0, 0.0, -y, 0.0]
+        q, com_err, foot_err, ori_err = ik.solve(q, [0.0, 0.0, h], feet)
         return q, max(com_err, foot_err, ori_err * 0.05) < REACH_TOLERANCE_M
 
     # Continuation: spread the feet 5 mm at a time from the standing pose,
@@ -81,16 +85,18 @@ def mighty_stride_limit_m(config: WalkConfig) -> float:
     """The longest stride (m) mighty's legs reach at the config's COM height.
 
     Found with the IK itself: in double support with the COM at (0, 0,
-    ``com_height_m``) midway between the soles, the torso upright and the
-    soles flat at y = +-``foot_y_m``, the largest x distance between the
-    two sole frames reachable within the joint limits (0.1 mm).  About
-    0.21 m at 0.27 m (each leg ~0.1 m ahead of or behind the hip).  A
-    walk needs less than this: the swing foot also trails the COM before
-    it moves (see the report of :func:`run_mighty_walk`).  Cached per
-    (COM height, foot y).
+    ``com_height_m``) over the front sole, the torso upright and the soles
+    flat at y = +-``foot_y_m``, the largest distance behind it at which the
+    rear sole is reachable within the joint limits (0.1 mm): the walk
+    carries the COM onto the front foot before the rear foot lifts, and
+    ``max_foot_lag_m`` keeps the lifted foot from trailing farther.  Cached
+    per (COM height, foot y).
     """
     config.validate()
-    return _stride_limit(float(config.com_height_m), float(config.foot_y_m))
+    key = (float(config.com_height_m), float(config.foot_y_m))
+    if key not in _STRIDE_LIMITS:
+        _STRIDE_LIMITS[key] = _stride_limit(config)
+    return _STRIDE_LIMITS[key]
 
 
 def validate_mighty_config(config: WalkConfig) -> WalkConfig:
@@ -137,15 +143,18 @@ class MightyReplayDiagram(WalkingDiagram):
 
 
 def set_replay_camera(meshcat: Meshcat, config: WalkConfig) -> None:
-    """Looks at the whole walk from the front left, a little above the hips."""
+    """Looks at the whole walk from the robot's right, a little ahead and above the hips.
+
+    The robot walks from left to right across the view (world +x).
+    """
     length = max(0.3, config.steps * config.stride_m + 0.1)
-    target = np.array([0.45 * length, 0.0, 0.18])
-    meshcat.SetCameraPose(target + np.array([0.25 + 0.35 * length, 0.55 + 0.9 * length, 0.35]), target)
+    target = np.array([0.45 * length, 0.0, 0.15])
+    meshcat.SetCameraPose(target + np.array([0.15, -(0.4 + 0.6 * length), 0.3]), target)
 
 
 def build_mighty_replay_diagram(config: WalkConfig, meshcat: Meshcat | None = None, *,
                                 log_period_s: float | None = None, set_camera: bool = True,
-                                validate: bool = True) -> MightyReplayDiagram:
+                                validate: bool = True, with_loggers: bool = True) -> MightyReplayDiagram:
     """The pendulum walk of Fig. 8 with mighty following it by IK (Fig. 13).
 
     Systems: the pendulum walk of :func:`~simreg_drake.diagram.build_walking_diagram`
@@ -202,7 +211,7 @@ def build_mighty_replay_diagram(config: WalkConfig, meshcat: Meshcat | None = No
 
     period = config.control_period_s if log_period_s is None else log_period_s
     loggers = {}
-    for log_name, sys_name, port_name in LOGGED_PORTS + IK_LOGGED_PORTS:
+    for log_name, sys_name, port_name in (LOGGED_PORTS + IK_LOGGED_PORTS if with_loggers else ()):
         sys = systems[sys_name]
         port = sys.get_output_port() if port_name is None else sys.GetOutputPort(port_name)
         sink = builder.AddNamedSystem(f"log_{log_name}", VectorLogSink(port.size(), period))
@@ -273,11 +282,15 @@ class MightyWalkResult(WalkResult):
 
 
 def simulate_walking_diagram(walking: WalkingDiagram, duration_s: float, progress=None,
-                             realtime_rate: float | None = None):
+                             realtime_rate: float | None = None, fall_check=None):
     """Simulates a built walking diagram like :func:`~simreg_drake.walk.run_walk` does.
 
-    Returns (WalkResult, the simulator's context).  Proposed to move into
-    walk.py, with ``run_walk`` = this on ``build_walking_diagram(config)``.
+    Returns (WalkResult, the simulator's context, every log's data by name
+    as (n, size) arrays).  Proposed to move into walk.py, with ``run_walk``
+    = this on ``build_walking_diagram(config)``.  ``fall_check(context)``,
+    if given, is called every step after the COM test and returns a reason
+    (str) when the robot has fallen, else None.  The COM comes from the
+    ``com_state_output`` of the system ``walking.com_source``.
     """
     config = walking.config
     if not (isinstance(duration_s, (int, float)) and math.isfinite(duration_s) and duration_s > 0):
@@ -290,7 +303,7 @@ def simulate_walking_diagram(walking: WalkingDiagram, duration_s: float, progres
     simulator.get_mutable_integrator().set_target_accuracy(1e-8)
     if realtime_rate:
         simulator.set_target_realtime_rate(realtime_rate)
-    plant, saturator = walking.system("plant"), walking.system("zmp_saturator")
+    plant, saturator = walking.system(getattr(walking, "com_source", "plant")), walking.system("zmp_saturator")
     plant_context = plant.GetMyContextFromRoot(context)
     sat_context = saturator.GetMyContextFromRoot(context)
     fell = {"value": False}
@@ -301,6 +314,11 @@ def simulate_walking_diagram(walking: WalkingDiagram, duration_s: float, progres
         if not np.all(np.isfinite(s)) or math.hypot(s[0] - zmp[0], s[1] - zmp[1]) > FALL_DISTANCE_M:
             fell["value"] = True
             return EventStatus.ReachedTermination(diagram, "fell")
+        if fall_check is not None:
+            reason = fall_check(ctx)
+            if reason:
+                fell["value"] = True
+                return EventStatus.ReachedTermination(diagram, f"fell: {reason}")
         return EventStatus.Succeeded()
 
     simulator.set_monitor(monitor)

@@ -1,12 +1,44 @@
 """The paper's simulation model: a linear inverted pendulum with its mass at the tip."""
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.systems.framework import Diagram, DiagramBuilder, LeafSystem
+from pydrake.systems.primitives import LinearSystem, Multiplexer
 
 from .config import WalkConfig
 
 
-class InvertedPendulumPlant(LeafSystem):
+class OptionalVectorInput(LeafSystem):
+    """Passes its vector input through, or zeros when the input has no value.
+
+    Lets a Diagram offer an input that may be left unconnected (Drake's
+    primitives refuse to evaluate an unconnected port).  The output depends
+    only on the input, so with nothing connected it is computed once and
+    cached for the whole simulation.
+
+    .. pydrake_system::
+
+        name: OptionalVectorInput
+        input_ports:
+        - u
+        output_ports:
+        - y
+    """
+
+    def __init__(self, size: int):
+        super().__init__()
+        self._zeros = np.zeros(size)
+        self.u_input = self.DeclareVectorInputPort("u", size)
+        self.y_output = self.DeclareVectorOutputPort("y", size, self._calc,
+                                                     prerequisites_of_calc={self.u_input.ticket()})
+
+    def _calc(self, context, output):
+        if self.u_input.HasValue(context):
+            output.SetFromVector(self.u_input.Eval(context))
+        else:
+            output.SetFromVector(self._zeros)
+
+
+class InvertedPendulumPlant(Diagram):
     """Point-mass pendulum of constant height: eq. (1)-(2) driven by the ZMP.
 
     Continuous state [x, y, xdot, ydot] (m, m/s) of the COM in the world
@@ -31,24 +63,32 @@ class InvertedPendulumPlant(LeafSystem):
     def __init__(self, config: WalkConfig):
         super().__init__()
         config.validate()
-        self._omega2 = config.gravity_mps2 / config.com_height_m
+        self._omega2 = w2 = config.gravity_mps2 / config.com_height_m
         self._mass = config.mass_kg
         x0, y0 = config.initial_com_m
-        self._state_index = self.DeclareContinuousState(BasicVector([x0, y0, 0.0, 0.0]), 2, 2, 0)
-        self.zmp_input = self.DeclareVectorInputPort("zmp", 2)
-        self.external_force_input = self.DeclareVectorInputPort("external_force", 2)
-        self.com_state_output = self.DeclareStateOutputPort("com_state", self._state_index)
+        # The dynamics are linear: d/dt [p, v] = A [p, v] + B [p_Z, F], integrated
+        # by Drake's C++ LinearSystem (state [x, y, xdot, ydot], output = state).
+        A = np.zeros((4, 4))
+        A[0, 2] = A[1, 3] = 1.0
+        A[2, 0] = A[3, 1] = w2
+        B = np.zeros((4, 4))
+        B[2, 0] = B[3, 1] = -w2
+        B[2, 2] = B[3, 3] = 1.0 / self._mass
+        builder = DiagramBuilder()
+        self.dynamics = builder.AddNamedSystem("dynamics", LinearSystem(A, B, np.eye(4), np.zeros((4, 4))))
+        self.dynamics.configure_default_state([x0, y0, 0.0, 0.0])
+        inputs = builder.AddNamedSystem("inputs", Multiplexer([2, 2]))
+        force = builder.AddNamedSystem("external_force_or_zero", OptionalVectorInput(2))
+        builder.Connect(force.y_output, inputs.get_input_port(1))
+        builder.Connect(inputs.get_output_port(), self.dynamics.get_input_port())
+        builder.ExportInput(inputs.get_input_port(0), "zmp")
+        builder.ExportInput(force.u_input, "external_force")
+        builder.ExportOutput(self.dynamics.get_output_port(), "com_state")
+        builder.BuildInto(self)
+        self.zmp_input = self.GetInputPort("zmp")
+        self.external_force_input = self.GetInputPort("external_force")
+        self.com_state_output = self.GetOutputPort("com_state")
 
     @property
     def mass_kg(self) -> float:
         return self._mass
-
-    def DoCalcTimeDerivatives(self, context, derivatives):
-        s = context.get_continuous_state_vector().CopyToVector()
-        zmp = self.zmp_input.Eval(context)
-        if self.external_force_input.HasValue(context):
-            force = self.external_force_input.Eval(context)
-        else:
-            force = np.zeros(2)
-        acc = self._omega2 * (s[0:2] - zmp) + force / self._mass
-        derivatives.get_mutable_vector().SetFromVector(np.concatenate([s[2:4], acc]))

@@ -44,6 +44,9 @@ class SimulatedRegulator(LeafSystem):
         omega2 = config.gravity_mps2 / config.com_height_m
         self.gains_x = regulator_gains(omega2, config.poles_x)
         self.gains_y = regulator_gains(omega2, config.poles_y)
+        # Plain floats for the 1 kHz update (numpy indexing costs more than the arithmetic).
+        self._kx = tuple(float(v) for v in self.gains_x)
+        self._ky = tuple(float(v) for v in self.gains_y)
         self._period = config.control_period_s
         self.com_state_input = self.DeclareVectorInputPort("com_state", 4)
         self.reference_com_input = self.DeclareVectorInputPort("reference_com", 2)
@@ -61,11 +64,12 @@ class SimulatedRegulator(LeafSystem):
         ])
 
     def _update(self, context, discrete_state):
-        zmp_sim = context.get_discrete_state(self._zmp_index).get_value()
         if self.touchdown_input.Eval(context)[0] > 0.5:
             new = self.desired_zmp_input.Eval(context)
         else:
-            u = self.simulated_zmp_rate(self.com_state_input.Eval(context),
-                                        self.reference_com_input.Eval(context), zmp_sim)
-            new = zmp_sim + self._period * u
+            zx, zy = context.get_discrete_state(self._zmp_index).get_value().tolist()
+            x, y, vx, vy = self.com_state_input.Eval(context).tolist()
+            rx, ry = self.reference_com_input.Eval(context).tolist()
+            T = self._period
+            new = (zx + T * zmp_rate(self._kx, rx, x, vx, zx), zy + T * zmp_rate(self._ky, ry, y, vy, zy))
         discrete_state.get_mutable_vector(self._zmp_index).SetFromVector(new)

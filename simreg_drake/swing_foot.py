@@ -39,13 +39,11 @@ class SwingFootTrajectory(LeafSystem):
             prerequisites_of_calc={self.gait_state_input.ticket(), self.filtered_foot_positions_input.ticket()})
 
     def _calc_foot_positions(self, context, output):
-        g = self.gait_state_input.Eval(context)
-        out = np.zeros(6)
-        out[0:2] = gs.foot_xy(g, gs.LEFT)
-        out[3:5] = gs.foot_xy(g, gs.RIGHT)
+        g = self.gait_state_input.Eval(context).tolist()
+        out = [g[gs.LEFT_X], g[gs.LEFT_Y], 0.0, g[gs.RIGHT_X], g[gs.RIGHT_Y], 0.0]
         if gs.is_single(g):
             k = gs.kicking(g)
-            feet = self.filtered_foot_positions_input.Eval(context)
+            feet = self.filtered_foot_positions_input.Eval(context).tolist()
             p = feet[2 * k:2 * k + 2]
             theta = swing_progress(p, g[gs.KICK0_X:gs.KICK0_Y + 1], g[gs.RADIUS])
             out[3 * k:3 * k + 2] = p

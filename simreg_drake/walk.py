@@ -11,14 +11,14 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from pydrake.systems.analysis import Simulator
+from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
 from pydrake.systems.framework import EventStatus
 
 from . import gait_state as gs
 from .config import WalkConfig
 from .diagram import build_walking_diagram
 from .errors import ConfigError
-from .kernels import signed_distance_outside, swing_progress
+from .kernels import polygon_edges, project_edges, swing_progress
 from .zmp_saturator import support_region
 
 FALL_DISTANCE_M = 0.3
@@ -48,6 +48,8 @@ class WalkResult:
     wall_time: float
     fell: bool
     events: list = field(default_factory=list)
+    partial: bool = False
+    """True when the run was interrupted (Ctrl-C) before ``duration_s``: the logs end there."""
 
     def support_labels(self) -> list[str]:
         return [gs.support_label(g) for g in self.gait_state]
@@ -56,9 +58,14 @@ class WalkResult:
         """Largest distance (m) of the desired ZMP outside the hull of the grounded soles."""
         c = self.config
         worst = 0.0
-        for zmp, sup in zip(self.desired_zmp, self.support):
-            poly = support_region(sup, c.sole_toe_m, c.sole_heel_m, c.sole_side_m)
-            worst = max(worst, signed_distance_outside(poly, zmp))
+        regions = {}  # the support changes a few times a walk: one hull per distinct support
+        for (zx, zy), sup in zip(self.desired_zmp.tolist(), map(tuple, self.support.tolist())):
+            edges = regions.get(sup)
+            if edges is None:
+                edges = regions[sup] = polygon_edges(support_region(sup, c.sole_toe_m, c.sole_heel_m,
+                                                                    c.sole_side_m))
+            nx, ny = project_edges(edges, zx, zy)
+            worst = max(worst, math.hypot(zx - nx, zy - ny))
         return worst
 
     def summary(self) -> dict:
@@ -70,6 +77,7 @@ class WalkResult:
             "stride_m": self.config.stride_m,
             "reading": self.config.reading,
             "fell": bool(self.fell),
+            "partial": bool(self.partial),
             "final_com_speed": float(np.hypot(*v)),
             "final_com": [float(x) for x in self.com_state[-1, 0:2]],
             "final_feet_midpoint": [float(x) for x in 0.5 * (self.support[-1, 0:2] + self.support[-1, 2:4])],
@@ -106,12 +114,35 @@ def extract_events(t: np.ndarray, gait: np.ndarray) -> list[dict]:
     return events
 
 
+def integration_step(config: WalkConfig, observer_bandwidth_radps: float = 20.0) -> float:
+    """The fixed RK3 step (s) of :func:`run_walk`: the control period, split if needed.
+
+    Every continuous block (pendulum, IP observer, foot filters) is linear
+    and sees inputs held constant over each control tick, so one RK3 step
+    per tick is accurate as long as the step is short against their fastest
+    time constant (1 / omega, ``filter_tau_s``, 1 / observer bandwidth): the
+    period is split into equal steps of at most 1/20 of it (the default
+    1 ms tick is 1/20 of the 20 ms filter: one step per tick, local error
+    ~ (h / tau)^4 / 24 ~ 3e-7 of the step, ~1e-6 m on a 0.3 m stride).
+    """
+    rate = max(1.0 / config.filter_tau_s, config.omega, observer_bandwidth_radps)
+    n = max(1, math.ceil(config.control_period_s * rate / 0.05 - 1e-9))
+    return config.control_period_s / n
+
+
 def run_walk(config: WalkConfig, duration_s: float, progress=None) -> WalkResult:
     """Simulates the pendulum walk for ``duration_s`` seconds and returns its logs.
 
     ``progress(t_sim)`` is called about every 0.1 s of simulated time.  The
     run ends early (``fell``) when a state is not finite or the COM is more
-    than :data:`FALL_DISTANCE_M` from the desired ZMP.
+    than :data:`FALL_DISTANCE_M` from the desired ZMP.  Interrupted by
+    Ctrl-C (KeyboardInterrupt) during the simulation, it returns what was
+    simulated so far with ``partial`` set (the interrupt propagates if
+    nothing was logged yet).
+
+    Integration: Drake's RK3 with fixed steps of :func:`integration_step`
+    (one step per control tick by default), so the integrator never steps
+    across a tick.
     """
     config.validate()
     if not (isinstance(duration_s, (int, float)) and math.isfinite(duration_s) and duration_s > 0):
@@ -121,38 +152,51 @@ def run_walk(config: WalkConfig, duration_s: float, progress=None) -> WalkResult
     simulator = Simulator(diagram)
     context = simulator.get_mutable_context()
     walking.initialize(context)
-    # The controller is sampled at 1 kHz: the integrator never steps across a tick.
-    simulator.get_mutable_integrator().set_maximum_step_size(config.control_period_s)
-    simulator.get_mutable_integrator().set_target_accuracy(1e-8)
+    observer = walking.system("ip_observer")
+    ApplySimulatorConfig(SimulatorConfig(
+        integration_scheme="runge_kutta3", use_error_control=False,
+        max_step_size=integration_step(config, observer.observer_bandwidth_radps)), simulator)
     plant = walking.system("plant")
     saturator = walking.system("zmp_saturator")
     plant_context = plant.GetMyContextFromRoot(context)
     sat_context = saturator.GetMyContextFromRoot(context)
+    com_port, zmp_port = plant.com_state_output, saturator.desired_zmp_output
     fell = {"value": False}
+    succeeded = EventStatus.Succeeded()
 
     def monitor(ctx):
-        s = plant.com_state_output.Eval(plant_context)
-        zmp = saturator.desired_zmp_output.Eval(sat_context)
-        if not np.all(np.isfinite(s)) or math.hypot(s[0] - zmp[0], s[1] - zmp[1]) > FALL_DISTANCE_M:
-            fell["value"] = True
-            return EventStatus.ReachedTermination(diagram, "fell")
-        return EventStatus.Succeeded()
+        x, y, vx, vy = com_port.Eval(plant_context).tolist()
+        zx, zy = zmp_port.Eval(sat_context).tolist()
+        # Written so that a NaN anywhere counts as a fall.
+        if math.hypot(x - zx, y - zy) <= FALL_DISTANCE_M and math.isfinite(vx + vy):
+            return succeeded
+        fell["value"] = True
+        return EventStatus.ReachedTermination(diagram, "fell")
 
     simulator.set_monitor(monitor)
     simulator.Initialize()
     t_wall = time.perf_counter()
     chunk = 0.1
-    while context.get_time() < duration_s - 1e-12 and not fell["value"]:
-        status = simulator.AdvanceTo(min(duration_s, context.get_time() + chunk))
-        if progress is not None:
-            progress(context.get_time())
-        if status.reason() == status.ReturnReason.kReachedTerminationCondition:
-            break
+    interrupted = False
+    try:
+        i = 0
+        while context.get_time() < duration_s - 1e-12 and not fell["value"]:
+            i += 1
+            status = simulator.AdvanceTo(min(duration_s, i * chunk))
+            if progress is not None:
+                progress(context.get_time())
+            if status.reason() == status.ReturnReason.kReachedTerminationCondition:
+                break
+    except KeyboardInterrupt:
+        interrupted = True
     wall = time.perf_counter() - t_wall
 
     logs = {name: sink.FindLog(context) for name, sink in walking.loggers.items()}
-    t = logs["gait_state"].sample_times()
-    n = len(t)
+    # An interrupt can land between two loggers' samples: keep the common part.
+    n = min(log.num_samples() for log in logs.values())
+    if interrupted and n == 0:
+        raise KeyboardInterrupt
+    t = logs["gait_state"].sample_times()[:n]
 
     def data(name):
         return logs[name].data().T[:n]
@@ -162,7 +206,7 @@ def run_walk(config: WalkConfig, duration_s: float, progress=None) -> WalkResult
         simulated_zmp=data("simulated_zmp"), desired_zmp=data("desired_zmp"),
         foot_targets=data("foot_targets"), foot_positions=data("foot_positions"),
         gait_state=data("gait_state"), support=data("support"),
-        sim_time=float(context.get_time()), wall_time=wall, fell=fell["value"])
+        sim_time=float(context.get_time()), wall_time=wall, fell=fell["value"], partial=interrupted)
     if not np.all(np.isfinite(result.com_state)):
         result.fell = True
     result.events = extract_events(result.t, result.gait_state)
@@ -173,10 +217,18 @@ def run_walk(config: WalkConfig, duration_s: float, progress=None) -> WalkResult
 # Files
 
 
+def file_mode() -> int:
+    """0666 less the process umask: the mode ``open()`` would give a new file."""
+    umask = os.umask(0)
+    os.umask(umask)
+    return 0o666 & ~umask
+
+
 def _atomic_write(path: Path, write) -> None:
     """Writes through a temporary file in the same folder and renames it into place."""
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    os.chmod(tmp, file_mode())  # mkstemp makes 0600; outputs are ordinary files
     try:
         with os.fdopen(fd, "w", newline="") as f:
             write(f)

@@ -1,10 +1,11 @@
 """Desired ZMP: the simulated ZMP moved into the real support region (Fig. 3)."""
 
 import numpy as np
-from pydrake.systems.framework import LeafSystem
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import LeafSystem, ValueProducer
 
 from .config import WalkConfig
-from .kernels import convex_hull, project_to_polygon, sole_polygon
+from .kernels import convex_hull, polygon_edges, project_edges, sole_polygon
 
 SUPPORT_SIZE = 6
 """Layout of the ``support`` vector: [left x, left y, right x, right y, left on ground, right on ground]."""
@@ -47,14 +48,27 @@ class ZmpSaturator(LeafSystem):
         self._sole = (config.sole_toe_m, config.sole_heel_m, config.sole_side_m)
         self.simulated_zmp_input = self.DeclareVectorInputPort("simulated_zmp", 2)
         self.support_input = self.DeclareVectorInputPort("support", SUPPORT_SIZE)
+        # The polygon depends only on the support vector (a function of the gait
+        # state), which changes a dozen times a walk: this cache entry holds
+        # (support, edges) and rebuilds the hull only when the support differs.
+        self.support_region_cache = self.DeclareCacheEntry(
+            "support_region", ValueProducer(allocate=lambda: AbstractValue.Make((None, ())),
+                                            calc=self._calc_support_region),
+            prerequisites_of_calc={self.support_input.ticket()})
         self.desired_zmp_output = self.DeclareVectorOutputPort(
             "desired_zmp", 2, self._calc_desired_zmp,
-            prerequisites_of_calc={self.simulated_zmp_input.ticket(), self.support_input.ticket()})
+            prerequisites_of_calc={self.simulated_zmp_input.ticket(), self.support_region_cache.ticket()})
 
     def region(self, support: np.ndarray) -> np.ndarray:
         """The support polygon (CCW (n, 2), m) of a ``support`` vector."""
         return support_region(support, *self._sole)
 
+    def _calc_support_region(self, context, value):
+        support = tuple(self.support_input.Eval(context).tolist())
+        if value.get_value()[0] != support:
+            value.set_value((support, polygon_edges(support_region(support, *self._sole))))
+
     def _calc_desired_zmp(self, context, output):
-        poly = self.region(self.support_input.Eval(context))
-        output.SetFromVector(project_to_polygon(poly, self.simulated_zmp_input.Eval(context)))
+        edges = self.support_region_cache.Eval(context)[1]
+        qx, qy = self.simulated_zmp_input.Eval(context).tolist()
+        output.SetFromVector(project_edges(edges, qx, qy))

@@ -1,0 +1,464 @@
+"""Benchmarks of the pendulum walk (``simreg-drake bench``).
+
+Every figure is measured in this one process, ``repeats`` times, and shown as
+the median with its min-max spread:
+
+* **walk**: the paper's walk (default config, ``steps`` 6, 10 s simulated) run
+  by :func:`~simreg_drake.walk.run_walk`; the figure is its ``wall_time``,
+  the simulator loop alone (``Simulator.AdvanceTo`` with the fall monitor
+  and the nine loggers; diagram build, context set-up and log extraction
+  excluded).  It is compared with :func:`bare_walk`, the same control law
+  written as a plain Python loop (the limit a Diagram can approach).
+* **controller tick**: the cost of one 1 kHz tick of the controller systems
+  (plant, monitor and loggers excluded): see :func:`controller_tick_cost`.
+* **scaling**: the simulator loop for 10, 20 and 40 s simulated with
+  ``steps`` large enough to keep walking the whole time, and the time to
+  build the Diagram.
+"""
+
+import math
+import statistics
+import sys
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import gait_state as gs
+from .config import WalkConfig
+from .kernels import (
+    inside_edges,
+    iota,
+    landing_radius,
+    polygon_edges,
+    project_edges,
+    regulator_gains,
+    self_collision_transform,
+    sole_edges,
+    step_target,
+    swing_height,
+    swing_progress,
+    zmp_rate,
+)
+from .walk import FALL_DISTANCE_M, WalkResult, extract_events
+from .zmp_saturator import support_region
+
+# ----------------------------------------------------------------------------
+# The limit: the same walk as a bare Python loop
+
+
+def bare_walk(config: WalkConfig, duration_s: float) -> WalkResult:
+    """The pendulum walk of :func:`~simreg_drake.walk.run_walk` as one plain Python loop.
+
+    A re-implementation of the Diagram with the kernels of
+    :mod:`simreg_drake.kernels` and Drake's sampling order: at each 1 kHz
+    tick t_k the outputs are computed from the state at t_k and logged, the
+    simulated ZMP, the gait state and the foot-target hold are updated from
+    them, and the continuous parts are then advanced to t_k+1 with the new
+    desired ZMP and foot targets held: the pendulum and the two
+    first-order foot filters are integrated exactly (closed-form solution
+    of each linear ODE with a constant input).  The IP observer is the
+    pendulum's state (with the pendulum plant its correction is zero, so
+    its state equals the measured one).  The run stops after the step
+    where the COM is farther than :data:`FALL_DISTANCE_M` from the desired
+    ZMP or not finite, like ``run_walk``'s monitor.
+
+    Returns a :class:`~simreg_drake.walk.WalkResult` whose ``wall_time`` is
+    the loop alone.
+    """
+    c = config.validate()
+    T = c.control_period_s
+    n_ticks = int(round(duration_s / T))
+    toe, heel, side = c.sole_toe_m, c.sole_heel_m, c.sole_side_m
+    omega2 = c.gravity_mps2 / c.com_height_m
+    w = math.sqrt(omega2)
+    kx = tuple(float(v) for v in regulator_gains(omega2, c.poles_x))
+    ky = tuple(float(v) for v in regulator_gains(omega2, c.poles_y))
+    # Exact one-tick transition of p'' = w^2 (p - p_Z) with p_Z held.
+    ch, sh = math.cosh(w * T), math.sinh(w * T)
+    # Exact one-tick transition of the cascade y1' = (u - y1)/tau, y2' = (y1 - y2)/tau, u held.
+    e = math.exp(-T / c.filter_tau_s)
+    te = (T / c.filter_tau_s) * e
+    modified = c.reading == "modified"
+    lam_x, lam_y, a, ybar_off, h = c.lambda_x, c.lambda_y, c.a_m2, c.inner_boundary_offset_m, c.swing_height_m
+    r_s = c.r * c.stride_m
+
+    # State: COM [x, y, vx, vy], filters (4 + 4), simulated ZMP, gait list, target hold.
+    x, y = (float(v) for v in c.initial_com_m)
+    vx = vy = 0.0
+    feet0 = [0.0, c.foot_y_m, 0.0, -c.foot_y_m]
+    f1, f2 = list(feet0), list(feet0)
+    zsx, zsy = x, y
+    g = [0.0] * gs.SIZE
+    g[gs.PIVOT] = gs.LEFT if c.first_swing_foot == "right" else gs.RIGHT
+    g[gs.LEFT_X:gs.RIGHT_Y + 1] = feet0
+    if c.steps == 0:
+        g[gs.STAGE] = gs.SETTLED
+    else:
+        p = int(g[gs.PIVOT])
+        g[gs.REF_X], g[gs.REF_Y] = g[gs.LEFT_X + 2 * p] + r_s, g[gs.LEFT_Y + 2 * p]
+    hold = list(feet0)
+
+    regions = {}
+
+    def desired(zx, zy, gg):
+        # Support vector and desired ZMP (the support polygon cached by value).
+        single = gg[gs.PHASE] > 0.5
+        pv = int(round(gg[gs.PIVOT]))
+        sup = (gg[2], gg[3], gg[4], gg[5], 0.0 if single and pv != gs.LEFT else 1.0,
+               0.0 if single and pv != gs.RIGHT else 1.0)
+        edges = regions.get(sup)
+        if edges is None:
+            edges = regions[sup] = polygon_edges(support_region(sup, toe, heel, side))
+        return sup, project_edges(edges, zx, zy)
+
+    sup, (zdx, zdy) = desired(zsx, zsy, g)
+    log_t, log_ref, log_com, log_zs, log_zd, log_hold, log_feet, log_g, log_sup, log_obs = (
+        [] for _ in range(10))
+    fell = False
+    k = 0
+    t_wall = time.perf_counter()
+    while True:
+        # ---- outputs at t_k
+        single = g[gs.PHASE] > 0.5
+        walking = g[gs.STAGE] == gs.WALKING
+        pv = int(round(g[gs.PIVOT]))
+        kk = 1 - pv
+        fp = f2
+        theta = 0.0
+        if single:
+            theta = swing_progress((fp[2 * kk], fp[2 * kk + 1]), (g[gs.KICK0_X], g[gs.KICK0_Y]), g[gs.RADIUS])
+        ref_x, ref_y = g[gs.REF_X], g[gs.REF_Y]
+        if modified and single and walking:
+            ref_y = (1.0 - theta) * g[gs.REF_Y] + theta * g[gs.KICK0_Y]
+        touchdown = single and theta >= 1.0
+        targets = g[gs.LEFT_X:gs.RIGHT_Y + 1]
+        feet = [g[gs.LEFT_X], g[gs.LEFT_Y], 0.0, g[gs.RIGHT_X], g[gs.RIGHT_Y], 0.0]
+        if single:
+            # Eq. (6)-(8) for the kicking foot.
+            px, py = g[gs.LEFT_X + 2 * pv], g[gs.LEFT_Y + 2 * pv]
+            kfx, kfy = fp[2 * kk], fp[2 * kk + 1]
+            tx = step_target(lam_x, zsx, px, kfx, iota(x, zsx, zdx))
+            iota_y = iota(y, zsy, zdy)
+            if iota_y < 0.0:
+                sign = 1.0 if kk == gs.LEFT else -1.0
+                ty = self_collision_transform(step_target(lam_y, zsy, py, kfy, iota_y), py + sign * ybar_off,
+                                              a, sign)
+            else:
+                ty = kfy
+            targets[2 * kk], targets[2 * kk + 1] = tx, ty
+            # Eq. (9)-(10) for its height.
+            feet[3 * kk], feet[3 * kk + 1], feet[3 * kk + 2] = kfx, kfy, swing_height(theta, h)
+        log_t.append(k * T)
+        log_ref.append((ref_x, ref_y))
+        log_com.append((x, y, vx, vy))
+        log_zs.append((zsx, zsy))
+        log_zd.append((zdx, zdy))
+        log_hold.append(hold)
+        log_feet.append(feet)
+        log_g.append(g)
+        log_sup.append(sup)
+        log_obs.append((x, y, vx, vy))
+        if k == n_ticks:
+            break  # like the Simulator, the last sample is at t = duration with no update after it
+
+        # ---- discrete updates at t_k (all from the state at t_k)
+        if touchdown:
+            nzx, nzy = zdx, zdy
+        else:
+            nzx = zsx + T * zmp_rate(kx, ref_x, x, vx, zsx)
+            nzy = zsy + T * zmp_rate(ky, ref_y, y, vy, zsy)
+        ng = g
+        if single:
+            if touchdown:
+                ng = list(g)
+                ng[gs.LEFT_X + 2 * kk], ng[gs.LEFT_Y + 2 * kk] = fp[2 * kk], fp[2 * kk + 1]
+                ng[gs.PHASE] = gs.DOUBLE
+                ng[gs.PIVOT] = kk
+                ng[gs.STEPS_DONE] += 1
+                if ng[gs.STEPS_DONE] < c.steps:
+                    ng[gs.REF_X], ng[gs.REF_Y] = ng[gs.LEFT_X + 2 * kk] + r_s, ng[gs.LEFT_Y + 2 * kk]
+                else:
+                    mid_x = 0.5 * (ng[gs.LEFT_X] + ng[gs.RIGHT_X])
+                    if modified:
+                        ng[gs.STAGE] = gs.STOPPING
+                        ng[gs.REF_X], ng[gs.REF_Y] = mid_x, ng[gs.LEFT_Y + 2 * kk]
+                    else:
+                        ng[gs.STAGE] = gs.SETTLED
+                        ng[gs.REF_X], ng[gs.REF_Y] = mid_x, 0.5 * (ng[gs.LEFT_Y] + ng[gs.RIGHT_Y])
+        elif walking:
+            sole = sole_edges(g[gs.LEFT_X + 2 * pv], g[gs.LEFT_Y + 2 * pv], toe, heel, side)
+            if inside_edges(sole, zdx, zdy) and not inside_edges(sole, g[gs.REF_X], g[gs.REF_Y]):
+                ng = list(g)
+                ng[gs.PHASE] = gs.SINGLE
+                ng[gs.KICK0_X], ng[gs.KICK0_Y] = g[gs.LEFT_X + 2 * kk], g[gs.LEFT_Y + 2 * kk]
+                ng[gs.RADIUS] = landing_radius(g[gs.LEFT_X + 2 * pv], g[gs.LEFT_X + 2 * kk], c.stride_m)
+        elif g[gs.STAGE] == gs.STOPPING and math.hypot(vx, vy) < c.settle_speed_mps:
+            ng = list(g)
+            ng[gs.STAGE] = gs.SETTLED
+            ng[gs.REF_X] = 0.5 * (g[gs.LEFT_X] + g[gs.RIGHT_X])
+            ng[gs.REF_Y] = 0.5 * (g[gs.LEFT_Y] + g[gs.RIGHT_Y])
+        zsx, zsy, g, hold = nzx, nzy, ng, targets
+        sup, (zdx, zdy) = desired(zsx, zsy, g)
+
+        # ---- continuous parts over [t_k, t_k+1], inputs held
+        qx, qy = x - zdx, y - zdy
+        x, vx = zdx + qx * ch + vx * sh / w, qx * w * sh + vx * ch
+        y, vy = zdy + qy * ch + vy * sh / w, qy * w * sh + vy * ch
+        n1, n2 = [], []
+        for i in range(4):
+            u = hold[i]
+            da, db = f1[i] - u, f2[i] - u
+            n1.append(u + da * e)
+            n2.append(u + db * e + da * te)
+        f1, f2 = n1, n2
+        k += 1
+        # ---- the monitor, after the step
+        if not (math.hypot(x - zdx, y - zdy) <= FALL_DISTANCE_M and math.isfinite(vx + vy)):
+            fell = True
+            break
+    wall = time.perf_counter() - t_wall
+
+    t = np.array(log_t)
+    result = WalkResult(
+        config=c, t=t, reference_com=np.array(log_ref), com_state=np.array(log_com),
+        simulated_zmp=np.array(log_zs), desired_zmp=np.array(log_zd), foot_targets=np.array(log_hold),
+        foot_positions=np.array(log_feet), gait_state=np.array(log_g), support=np.array(log_sup),
+        sim_time=k * T, wall_time=wall, fell=fell)
+    result.events = extract_events(result.t, result.gait_state)
+    return result
+
+
+# ----------------------------------------------------------------------------
+# Measurements
+
+
+def _spread(values):
+    """(median, min, max) of a list of numbers."""
+    return statistics.median(values), min(values), max(values)
+
+
+def time_walks(config: WalkConfig, duration_s: float, repeats: int) -> dict:
+    """Wall times (s) of the Diagram's simulator loop, the whole ``run_walk`` and :func:`bare_walk`.
+
+    The Diagram and the bare loop are run alternately, so a change of load on
+    the machine hits both; each repetition gives one ratio.
+    """
+    from .walk import run_walk
+    loop, total, bare, ratio = [], [], [], []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        r = run_walk(config, duration_s)
+        total.append(time.perf_counter() - t0)
+        loop.append(r.wall_time)
+        b = bare_walk(config, duration_s)
+        bare.append(b.wall_time)
+        ratio.append(r.wall_time / b.wall_time)
+    return {"loop": loop, "total": total, "bare": bare, "ratio": ratio,
+            "events": (len(r.events), len(b.events)), "fell": (r.fell, b.fell)}
+
+
+def controller_tick_cost(config: WalkConfig, sample_times=None, iterations: int = 200) -> dict:
+    """Cost (s) of one 1 kHz tick of all the controller systems together, the plant excluded.
+
+    Method: the walk is simulated (its own Diagram, no loggers) and stopped
+    at ``sample_times`` (default every 0.1 s from 0.05 to 2.95 s: double
+    and single support, stopping, standing).  At each stop, repeatedly:
+    every cache of the context is invalidated (mutable access to the
+    discrete and the continuous state, as a tick does), then
+    ``EvalUniquePeriodicDiscreteUpdate`` of each discrete block (simulated
+    regulator, gait transition, foot-target hold) on its own context
+    computes the tick's updates, which evaluates every controller output
+    they read (desired ZMP and its support polygon cache, support,
+    reference COM, touchdown, foot targets), and the outputs no update
+    reads are evaluated (swing-foot positions, the IP observer's desired
+    COM).  The time of the invalidation alone is subtracted.  The plant's
+    only part is its ``com_state`` output (a 4x4 C++ product).  Returns
+    per-stop medians, split by support phase.  (The Diagram-level
+    ``EvalUniquePeriodicDiscreteUpdate`` is not used: it re-maps every
+    subsystem's events on each call, ~50 us that the Simulator does not
+    spend per tick.)
+    """
+    from pydrake.systems.analysis import Simulator
+
+    from .diagram import build_walking_diagram
+    from .walk import integration_step
+    from pydrake.systems.analysis import ApplySimulatorConfig, SimulatorConfig
+
+    if sample_times is None:
+        sample_times = [0.05 + 0.1 * i for i in range(30)]
+    walking = build_walking_diagram(config, with_loggers=False)
+    diagram = walking.diagram
+    simulator = Simulator(diagram)
+    context = simulator.get_mutable_context()
+    walking.initialize(context)
+    ApplySimulatorConfig(SimulatorConfig(integration_scheme="runge_kutta3", use_error_control=False,
+                                         max_step_size=integration_step(config)), simulator)
+    simulator.Initialize()
+    swing, obs, gait = walking.system("swing_foot"), walking.system("ip_observer"), walking.system("gait_transition")
+    reg, hold = walking.system("simulated_regulator"), walking.system("foot_target_hold")
+    swing_ctx, obs_ctx, gait_ctx, reg_ctx, hold_ctx = (
+        s.GetMyContextFromRoot(context) for s in (swing, obs, gait, reg, hold))
+    swing_out, obs_out = swing.foot_positions_output, obs.desired_com_output
+    per_stop, phases = [], []
+    clock = time.perf_counter
+    for t in sample_times:
+        simulator.AdvanceTo(t)
+        g = gait.gait_state_output.Eval(gait_ctx)
+        phases.append(gs.support_label(g))
+        base, full = [], []
+        for _ in range(iterations):
+            t0 = clock()
+            context.get_mutable_discrete_state()
+            context.get_mutable_continuous_state()
+            t1 = clock()
+            context.get_mutable_discrete_state()
+            context.get_mutable_continuous_state()
+            reg.EvalUniquePeriodicDiscreteUpdate(reg_ctx)
+            gait.EvalUniquePeriodicDiscreteUpdate(gait_ctx)
+            hold.EvalUniquePeriodicDiscreteUpdate(hold_ctx)
+            swing_out.Eval(swing_ctx)
+            obs_out.Eval(obs_ctx)
+            t2 = clock()
+            base.append(t1 - t0)
+            full.append(t2 - t1)
+        per_stop.append(max(0.0, statistics.median(full) - statistics.median(base)))
+    return {"per_stop": per_stop, "phases": phases, "times": list(sample_times)}
+
+
+def time_scaling(durations=(10.0, 20.0, 40.0), repeats: int = 3) -> dict:
+    """Simulator-loop wall time (s) for each simulated duration, walking the whole time.
+
+    ``steps`` is set to a million so the walk never stops (about 0.4 s per
+    step: 100 steps in 40 s).
+    """
+    from .walk import run_walk
+    cfg = WalkConfig(steps=1_000_000).validate()
+    out = {d: [] for d in durations}
+    steps = {}
+    for _ in range(repeats):
+        for d in durations:
+            r = run_walk(cfg, d)
+            out[d].append(r.wall_time)
+            steps[d] = (r.summary()["steps"], r.fell)
+    return {"walls": out, "steps": steps}
+
+
+def time_build(config: WalkConfig, repeats: int) -> dict:
+    """Wall times (s) of ``build_walking_diagram`` (with its loggers) and of the simulator set-up."""
+    from pydrake.systems.analysis import Simulator
+
+    from .diagram import build_walking_diagram
+    build, setup = [], []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        walking = build_walking_diagram(config)
+        t1 = time.perf_counter()
+        simulator = Simulator(walking.diagram)
+        walking.initialize(simulator.get_mutable_context())
+        simulator.Initialize()
+        setup.append(time.perf_counter() - t1)
+        build.append(t1 - t0)
+    return {"build": build, "setup": setup}
+
+
+# ----------------------------------------------------------------------------
+# The table
+
+
+@dataclass
+class BenchRow:
+    figure: str
+    values: list
+    unit: str
+    scale: float = 1.0
+    target: str = ""
+
+    def cells(self):
+        med, lo, hi = _spread(self.values)
+        f = _fmt(self.scale)
+        return [self.figure, f(med), f"{f(lo)} - {f(hi)}", self.unit, self.target]
+
+
+def _fmt(scale):
+    def f(v):
+        v = v * scale
+        if v >= 100:
+            return f"{v:.0f}"
+        if v >= 10:
+            return f"{v:.1f}"
+        return f"{v:.2f}" if v >= 1 else f"{v:.3f}"
+    return f
+
+
+def run_bench(repeats: int = 5, walk_duration_s: float = 10.0, scaling=(10.0, 20.0, 40.0),
+              tick_iterations: int = 200, out=None) -> list:
+    """Measures every figure of the module docstring and prints the table to ``out`` (stdout)."""
+    import platform
+    out = out or sys.stdout
+    cfg = WalkConfig(steps=6).validate()
+    rows = []
+    print(f"simreg-drake bench: pendulum walk, {repeats} repetition(s) per figure in this process; "
+          f"median and min - max (Python {platform.python_version()}, drake "
+          f"{_drake_version()}, {_cpus()} CPU(s))", file=out, flush=True)
+    walks = time_walks(cfg, walk_duration_s, repeats)
+    d = f"{walk_duration_s:g} s"
+    rows.append(BenchRow(f"walk {d}: Diagram, simulator loop alone", walks["loop"], "s"))
+    rows.append(BenchRow(f"walk {d}: bare Python loop (the limit)", walks["bare"], "s"))
+    rows.append(BenchRow("  ratio Diagram / bare loop", walks["ratio"], "x", target="<= 3"))
+    rows.append(BenchRow(f"walk {d}: run_walk total (build + loop + logs)", walks["total"], "s"))
+    tick = controller_tick_cost(cfg, iterations=tick_iterations) if tick_iterations else None
+    if tick:
+        rows.append(BenchRow("controller tick, all states", tick["per_stop"], "us", 1e6, "<= 150 us"))
+        for label in ("double", "left", "right"):
+            vals = [v for v, p in zip(tick["per_stop"], tick["phases"]) if p == label]
+            if vals:
+                name = "double support" if label == "double" else f"single support ({label} pivot)"
+                rows.append(BenchRow(f"  in {name}, {len(vals)} state(s)", vals, "us", 1e6))
+    scale = time_scaling(scaling, repeats) if scaling else None
+    if scale:
+        for dur, walls in scale["walls"].items():
+            rows.append(BenchRow(f"walking {dur:g} s (steps 1e6: never stops)", walls, "s"))
+        for dur, walls in scale["walls"].items():
+            rows.append(BenchRow(f"  per simulated second, {dur:g} s run", [w / dur for w in walls], "ms", 1e3))
+    build = time_build(cfg, repeats)
+    rows.append(BenchRow("diagram build (build_walking_diagram)", build["build"], "ms", 1e3))
+    rows.append(BenchRow("simulator set-up (Simulator + Initialize)", build["setup"], "ms", 1e3))
+
+    table = [["figure", "median", "min - max", "unit", "target"]] + [r.cells() for r in rows]
+    widths = [max(len(row[i]) for row in table) for i in range(5)]
+    for i, row in enumerate(table):
+        print("  ".join(c.ljust(w) if j in (0, 3, 4) else c.rjust(w) for j, (c, w) in enumerate(zip(row, widths)))
+              .rstrip(), file=out)
+        if i == 0:
+            print("  ".join("-" * w for w in widths), file=out)
+    ev_d, ev_b = walks["events"]
+    print(f"\nwalk: default config with steps 6; the Diagram is timed on Simulator.AdvanceTo alone (fixed-step "
+          f"RK3, fall monitor, 9 loggers); the bare loop (simreg_drake.bench.bare_walk) runs the same control "
+          f"law at the same 1 kHz tick in plain Python floats, integrating the pendulum and the foot filters "
+          f"exactly; both logged the same signals and found {ev_d} / {ev_b} lift-offs and touchdowns.", file=out)
+    if tick:
+        print("controller tick: at each of the stops of the walk, caches invalidated, then "
+              "EvalUniquePeriodicDiscreteUpdate of the regulator, the gait transition and the target hold "
+              "(and so every output they read) plus the swing-foot and IP-observer outputs, minus the "
+              "invalidation alone (see simreg_drake.bench.controller_tick_cost).", file=out)
+    if scale:
+        st = ", ".join(f"{d:g} s: {s[0]} steps{' FELL' if s[1] else ''}" for d, s in scale["steps"].items())
+        print(f"scaling: steps = 1e6 so the robot walks the whole run ({st}).", file=out)
+    return rows
+
+
+def _cpus():
+    import os
+    try:
+        return len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):
+        return os.cpu_count() or 1
+
+
+def _drake_version():
+    from importlib.metadata import PackageNotFoundError, version
+    try:
+        return version("drake")
+    except PackageNotFoundError:
+        return "?"
