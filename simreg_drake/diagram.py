@@ -97,6 +97,22 @@ def add_walking_controller(builder: DiagramBuilder, config: WalkConfig, com_stat
     return s
 
 
+def add_port_loggers(builder: DiagramBuilder, systems: dict, ports, period_s: float) -> dict:
+    """A ``VectorLogSink`` named ``log_<name>`` on each (name, system name, port name) of ``ports``.
+
+    A port name of None means the system's only output port.  Returns the
+    sinks by log name.
+    """
+    loggers = {}
+    for log_name, sys_name, port_name in ports:
+        system = systems[sys_name]
+        port = system.get_output_port() if port_name is None else system.GetOutputPort(port_name)
+        sink = builder.AddNamedSystem(f"log_{log_name}", VectorLogSink(port.size(), period_s))
+        builder.Connect(port, sink.get_input_port())
+        loggers[log_name] = sink
+    return loggers
+
+
 def build_walking_diagram(config: WalkConfig, meshcat=None, log_period_s: float | None = None,
                           with_loggers: bool = True) -> WalkingDiagram:
     """The paper's controller (Fig. 8) driving the inverted pendulum of section IV.
@@ -116,13 +132,7 @@ def build_walking_diagram(config: WalkConfig, meshcat=None, log_period_s: float 
     systems = add_walking_controller(builder, config, plant.com_state_output, plant.zmp_input)
     systems["plant"] = plant
     period = config.control_period_s if log_period_s is None else log_period_s
-    loggers = {}
-    for log_name, sys_name, port_name in (LOGGED_PORTS if with_loggers else ()):
-        sys = systems[sys_name]
-        port = sys.get_output_port() if port_name is None else sys.GetOutputPort(port_name)
-        sink = builder.AddNamedSystem(f"log_{log_name}", VectorLogSink(port.size(), period))
-        builder.Connect(port, sink.get_input_port())
-        loggers[log_name] = sink
+    loggers = add_port_loggers(builder, systems, LOGGED_PORTS if with_loggers else (), period)
     diagram = builder.Build()
     diagram.set_name("simreg_walk_pendulum")
     return WalkingDiagram(diagram=diagram, config=config, loggers=loggers)

@@ -19,12 +19,11 @@ from pydrake.geometry import Meshcat, MeshcatVisualizer, MeshcatVisualizerParams
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder, EventStatus
-from pydrake.systems.primitives import VectorLogSink
 from pydrake.systems.rendering import MultibodyPositionToGeometryPose
 
 from . import mighty
 from .config import WalkConfig
-from .diagram import LOGGED_PORTS, WalkingDiagram, add_walking_controller
+from .diagram import LOGGED_PORTS, WalkingDiagram, add_port_loggers, add_walking_controller
 from .errors import ConfigError
 from .ik_observer import IkObserver
 from .markers import WalkMarkers
@@ -210,13 +209,7 @@ def build_mighty_replay_diagram(config: WalkConfig, meshcat: Meshcat | None = No
             set_replay_camera(meshcat, config)
 
     period = config.control_period_s if log_period_s is None else log_period_s
-    loggers = {}
-    for log_name, sys_name, port_name in (LOGGED_PORTS + IK_LOGGED_PORTS if with_loggers else ()):
-        sys = systems[sys_name]
-        port = sys.get_output_port() if port_name is None else sys.GetOutputPort(port_name)
-        sink = builder.AddNamedSystem(f"log_{log_name}", VectorLogSink(port.size(), period))
-        builder.Connect(port, sink.get_input_port())
-        loggers[log_name] = sink
+    loggers = add_port_loggers(builder, systems, LOGGED_PORTS + IK_LOGGED_PORTS if with_loggers else (), period)
     diagram = builder.Build()
     diagram.set_name("simreg_walk_mighty")
     return MightyReplayDiagram(diagram=diagram, config=config, loggers=loggers, plant=plant,
