@@ -1,8 +1,9 @@
-"""Command line: ``simreg-drake walk`` and ``simreg-drake config``."""
+"""Command line: ``simreg-drake walk``, ``config``, ``diagrams`` and ``bench``."""
 
 import argparse
 import json
 import math
+import os
 import sys
 from pathlib import Path
 
@@ -11,6 +12,10 @@ from .errors import ConfigError
 from .errors import SimregError
 
 EXIT_USAGE = 2
+EXIT_INTERRUPTED = 130
+MAX_DURATION_S = 600.0
+"""Longest --duration: 10 simulated minutes log ~250 MB at 1 kHz (and as much again in the results)."""
+MAX_REPEATS = 100
 
 
 class _Parser(argparse.ArgumentParser):
@@ -62,7 +67,24 @@ def build_parser() -> argparse.ArgumentParser:
     sub.add_parser("config", help="print the default configuration as YAML")
     d = sub.add_parser("diagrams", help="regenerate the Diagram pictures (DOT + SVG)")
     d.add_argument("--out", default="diagrams", metavar="DIR", help="output folder (default diagrams)")
+    b = sub.add_parser("bench", help="time the pendulum walk, the controller tick and their growth")
+    b.add_argument("--repeats", type=_int("--repeats"), default=5, metavar="N",
+                   help=f"repetitions of each figure, 1 - {MAX_REPEATS} (default 5: about a minute)")
     return p
+
+
+def _check_out_dir(path: Path, option: str = "--out") -> None:
+    """Refuses, before anything runs, an output folder that cannot be created or written."""
+    probe = path
+    while not probe.exists():
+        if probe.parent == probe:
+            break
+        probe = probe.parent
+    if probe.exists() and not probe.is_dir():
+        what = "is a file" if probe == path else f"cannot be created: {probe} is a file"
+        raise SimregError(f"{option}: {path} {what}, not a folder")
+    if probe.exists() and not os.access(probe, os.W_OK | os.X_OK):
+        raise SimregError(f"{option}: {path} is not writable (no write permission on {probe})")
 
 
 MODELS = ("pendulum", "mighty")
@@ -101,19 +123,28 @@ def cmd_walk(args) -> int:
     from .walk import run_walk, terminal_progress, write_outputs
     if args.duration is None:
         args.duration = DEFAULT_DURATION_S[args.model]
-    if args.duration <= 0:
-        raise SimregError(f"--duration: must be > 0 s, got {args.duration}")
+    if not 0 < args.duration <= MAX_DURATION_S:
+        raise SimregError(f"--duration: must be > 0 s and at most {MAX_DURATION_S:g} s, got {args.duration:g}")
     if args.meshcat and args.model != "mighty":
         raise SimregError("--meshcat: only with --model mighty")
     cfg = _config_from_args(args)
     out = Path(args.out)
-    progress = terminal_progress(args.duration)
+    _check_out_dir(out)
+    progress = terminal_progress(args.duration) or _started_notice(args.duration)
     written = ["events.csv", "trajectory.csv", "summary.json"]
     if args.model == "mighty":
         result, meshcat = _run_mighty(cfg, args, progress)
     else:
         result, meshcat = run_walk(cfg, args.duration, progress=progress), None
-    summary = write_outputs(result, out, figures=not args.no_figures)
+    try:
+        summary = write_outputs(result, out, figures=not args.no_figures)
+    except OSError as e:
+        raise SimregError(f"--out: cannot write the results into {out}: {e.strerror or e}") from None
+    if getattr(result, "partial", False):
+        print(json.dumps(summary, indent=2))
+        print(f"simreg-drake: interrupted at t = {result.sim_time:.3f} s of {args.duration:g} s; wrote what was "
+              f"simulated into {out}/ (summary.json has \"partial\": true)", file=sys.stderr)
+        return EXIT_INTERRUPTED
     if not args.no_figures:
         written += ["fig10.png", "fig11.png"]
     if meshcat is not None:
@@ -149,6 +180,17 @@ def _run_mighty(cfg, args, progress):
     return result, meshcat
 
 
+def _started_notice(duration_s: float):
+    """A progress callback (when stderr is not a terminal) that says once that the simulation runs."""
+    def progress(t):
+        if not progress.done:
+            progress.done = True
+            print(f"simreg-drake: simulating {duration_s:g} s (Ctrl-C stops and writes what was simulated)",
+                  file=sys.stderr, flush=True)
+    progress.done = False
+    return progress
+
+
 def cmd_config(args) -> int:
     sys.stdout.write(dump_config(WalkConfig()))
     return 0
@@ -156,22 +198,41 @@ def cmd_config(args) -> int:
 
 def cmd_diagrams(args) -> int:
     from .diagram_export import export_diagrams
-    for path in export_diagrams(Path(args.out)):
+    out = Path(args.out)
+    _check_out_dir(out)
+    try:
+        paths = export_diagrams(out)
+    except OSError as e:
+        raise SimregError(f"--out: cannot write the pictures into {out}: {e.strerror or e}") from None
+    for path in paths:
         print(path)
+    return 0
+
+
+def cmd_bench(args) -> int:
+    if not 1 <= args.repeats <= MAX_REPEATS:
+        raise SimregError(f"--repeats: must be an integer from 1 to {MAX_REPEATS}, got {args.repeats}")
+    from .bench import run_bench
+    run_bench(repeats=args.repeats)
     return 0
 
 
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
     try:
-        commands = {"walk": cmd_walk, "config": cmd_config, "diagrams": cmd_diagrams}
+        commands = {"walk": cmd_walk, "config": cmd_config, "diagrams": cmd_diagrams, "bench": cmd_bench}
         return commands[args.command](args)
     except SimregError as e:
         print(f"simreg-drake: error: {e}", file=sys.stderr)
         return EXIT_USAGE
     except KeyboardInterrupt:
         print("simreg-drake: interrupted", file=sys.stderr)
-        return 130
+        return EXIT_INTERRUPTED
+    except BrokenPipeError:
+        # stdout closed early (`simreg-drake config | head`): stop quietly, without the
+        # "Exception ignored" message Python prints when it flushes stdout at exit.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1
 
 
 if __name__ == "__main__":

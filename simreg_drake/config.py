@@ -178,8 +178,8 @@ class WalkConfig:
         if len(self.initial_com_m) != 2 or not all(_finite(v) for v in self.initial_com_m):
             raise ConfigError(f"initial_com_m: needs 2 finite values (x, y) in m, got {self.initial_com_m}")
         v = self.control_period_s
-        if not _finite(v) or not 0.0 < v <= 0.01:
-            raise ConfigError(f"control_period_s: must be in (0, 0.01] s, got {v}")
+        if not _finite(v) or not 1e-4 <= v <= 0.01:
+            raise ConfigError(f"control_period_s: must be in [0.0001, 0.01] s (10 kHz to 100 Hz), got {v}")
         if not isinstance(self.full_body, FullBodyConfig):
             raise ConfigError(f"full_body: must be a mapping of FullBodyConfig fields, got {self.full_body!r}")
         self.full_body.validate()
@@ -230,13 +230,36 @@ def load_config(path: str | Path) -> WalkConfig:
     unknown key or a value out of range.
     """
     path = Path(path)
-    if not path.is_file():
+    if not path.exists():
         raise ConfigError(f"config file not found: {path}")
+    if path.is_dir():
+        raise ConfigError(f"config file {path} cannot be read: it is a directory, not a YAML file")
+    if not path.is_file():
+        raise ConfigError(f"config file {path} cannot be read: not a regular file")
     try:
-        text = path.read_text()
+        text = path.read_text(encoding="utf-8")
     except OSError as e:
-        raise ConfigError(f"config file {path} cannot be read: {e.strerror}") from None
+        raise ConfigError(f"config file {path} cannot be read: {e.strerror or e}") from None
+    except UnicodeDecodeError as e:
+        raise ConfigError(f"config file {path} cannot be read: not UTF-8 text (byte {e.start})") from None
     return load_config_text(text, source=str(path))
+
+
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """yaml.SafeLoader refusing a key given twice (safe_load silently keeps the last one)."""
+
+    def construct_mapping(self, node, deep=False):
+        seen = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            try:
+                if key in seen:
+                    raise yaml.constructor.ConstructorError(
+                        None, None, f"field {key!r} is given twice", key_node.start_mark)
+                seen.add(key)
+            except TypeError:  # unhashable: SafeLoader reports it below
+                pass
+        return super().construct_mapping(node, deep=deep)
 
 
 def load_config_text(text: str, source: str = "<string>") -> WalkConfig:
@@ -244,7 +267,7 @@ def load_config_text(text: str, source: str = "<string>") -> WalkConfig:
     if not text.strip():
         return WalkConfig().validate()
     try:
-        data = yaml.safe_load(text)
+        data = yaml.load(text, Loader=_UniqueKeyLoader)
     except yaml.YAMLError as e:
         where = ""
         mark = getattr(e, "problem_mark", None)

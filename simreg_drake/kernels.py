@@ -7,7 +7,6 @@ y left, ground z = 0; all lengths in metres.
 
 import math
 
-import control
 import numpy as np
 
 # ----------------------------------------------------------------------------
@@ -26,6 +25,7 @@ def regulator_gains(omega2: float, poles) -> np.ndarray:
 
     Pole placement by python-control (``control.place``); poles in 1/s.
     """
+    import control  # here, not at the top: importing it (scipy.signal) takes ~2 s
     A, b = lip_zmp_model(omega2)
     K = control.place(A, b, list(poles))
     return np.asarray(K, dtype=float).reshape(3)
@@ -123,8 +123,12 @@ def inside_edges(edges: tuple, qx: float, qy: float, tol: float = 1e-12) -> bool
 
 
 def project_edges(edges: tuple, qx: float, qy: float) -> tuple[float, float]:
-    """:func:`project_to_polygon` on prepared edges: the nearest (x, y) as floats."""
-    if inside_edges(edges, qx, qy, 0.0):
+    """:func:`project_to_polygon` on prepared edges: the nearest (x, y) as floats.
+
+    A degenerate polygon (a segment or a point: fewer than 3 edges) has no
+    inside; the nearest point of the segment or the point is returned.
+    """
+    if not edges or (len(edges) >= 3 and inside_edges(edges, qx, qy, 0.0)):
         return qx, qy
     best, best_d2 = None, math.inf
     for ax, ay, ex, ey, denom, _ in edges:
@@ -132,7 +136,7 @@ def project_edges(edges: tuple, qx: float, qy: float) -> tuple[float, float]:
         cx, cy = ax + t * ex, ay + t * ey
         dx, dy = qx - cx, qy - cy
         d2 = dx * dx + dy * dy
-        if d2 < best_d2:
+        if d2 < best_d2 or best is None:  # the first edge when every distance overflows (or is NaN)
             best, best_d2 = (cx, cy), d2
     return best
 

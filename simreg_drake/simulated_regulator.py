@@ -4,7 +4,19 @@ import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from .config import WalkConfig
+from .errors import ConfigError
 from .kernels import regulator_gains, zmp_rate
+
+
+def _gains(omega2, poles, name):
+    try:
+        gains = regulator_gains(omega2, poles)
+    except (ValueError, np.linalg.LinAlgError) as e:
+        raise ConfigError(f"{name}: these poles cannot be placed for omega^2 = {omega2:g} 1/s^2 "
+                          f"(python-control: {e}), got {list(poles)}") from None
+    if not np.all(np.isfinite(gains)):
+        raise ConfigError(f"{name}: the gains placing these poles are not finite, got {list(poles)}")
+    return gains
 
 
 class SimulatedRegulator(LeafSystem):
@@ -42,8 +54,8 @@ class SimulatedRegulator(LeafSystem):
         super().__init__()
         config.validate()
         omega2 = config.gravity_mps2 / config.com_height_m
-        self.gains_x = regulator_gains(omega2, config.poles_x)
-        self.gains_y = regulator_gains(omega2, config.poles_y)
+        self.gains_x = _gains(omega2, config.poles_x, "poles_x")
+        self.gains_y = _gains(omega2, config.poles_y, "poles_y")
         # Plain floats for the 1 kHz update (numpy indexing costs more than the arithmetic).
         self._kx = tuple(float(v) for v in self.gains_x)
         self._ky = tuple(float(v) for v in self.gains_y)

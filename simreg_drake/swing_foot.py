@@ -1,6 +1,5 @@
 """Swing-foot trajectory: the half-ellipse lift of eq. (9)-(10)."""
 
-import numpy as np
 from pydrake.systems.framework import LeafSystem
 
 from . import gait_state as gs

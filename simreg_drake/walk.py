@@ -114,6 +114,11 @@ def extract_events(t: np.ndarray, gait: np.ndarray) -> list[dict]:
     return events
 
 
+MAX_STEPS_PER_TICK = 100
+"""Bound on :func:`integration_step`'s split, so that an absurd configuration (a time constant of
+nanoseconds) ends, falling, instead of taking billions of steps."""
+
+
 def integration_step(config: WalkConfig, observer_bandwidth_radps: float = 20.0) -> float:
     """The fixed RK3 step (s) of :func:`run_walk`: the control period, split if needed.
 
@@ -126,7 +131,7 @@ def integration_step(config: WalkConfig, observer_bandwidth_radps: float = 20.0)
     ~ (h / tau)^4 / 24 ~ 3e-7 of the step, ~1e-6 m on a 0.3 m stride).
     """
     rate = max(1.0 / config.filter_tau_s, config.omega, observer_bandwidth_radps)
-    n = max(1, math.ceil(config.control_period_s * rate / 0.05 - 1e-9))
+    n = max(1, math.ceil(min(config.control_period_s * rate / 0.05, MAX_STEPS_PER_TICK) - 1e-9))
     return config.control_period_s / n
 
 
@@ -189,6 +194,11 @@ def run_walk(config: WalkConfig, duration_s: float, progress=None) -> WalkResult
                 break
     except KeyboardInterrupt:
         interrupted = True
+    finally:
+        # The monitor closes over the diagram and its context, which the Simulator
+        # holds: a reference cycle through C++ that Python's collector cannot see,
+        # so without this every run would leak its Simulator and logs.
+        simulator.clear_monitor()
     wall = time.perf_counter() - t_wall
 
     logs = {name: sink.FindLog(context) for name, sink in walking.loggers.items()}
@@ -225,13 +235,21 @@ def file_mode() -> int:
 
 
 def _atomic_write(path: Path, write) -> None:
-    """Writes through a temporary file in the same folder and renames it into place."""
+    """Writes through a temporary file in the same folder and renames it into place.
+
+    The old file stays whole until the new one is complete and flushed to disk
+    (``fsync``), and the temporary file is removed whatever goes wrong
+    (an exception, Ctrl-C); a crash of the machine leaves at worst a stray
+    ``.NAME.*`` file next to an intact old one.
+    """
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    os.chmod(tmp, file_mode())  # mkstemp makes 0600; outputs are ordinary files
     try:
+        os.chmod(tmp, file_mode())  # mkstemp makes 0600; outputs are ordinary files
         with os.fdopen(fd, "w", newline="") as f:
             write(f)
+            f.flush()
+            os.fsync(f.fileno())
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):
