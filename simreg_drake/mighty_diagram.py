@@ -9,16 +9,13 @@ Drake's ``MultibodyPositionToGeometryPose`` poses mighty's geometry in a
 
 from __future__ import annotations
 
-import math
-import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 from pydrake.geometry import Meshcat, MeshcatVisualizer, MeshcatVisualizerParams, SceneGraph
 from pydrake.multibody.plant import MultibodyPlant
-from pydrake.systems.analysis import Simulator
-from pydrake.systems.framework import DiagramBuilder, EventStatus
+from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.rendering import MultibodyPositionToGeometryPose
 
 from . import mighty
@@ -28,7 +25,7 @@ from .errors import ConfigError
 from .ik_observer import IkObserver
 from .markers import WalkMarkers
 from .pendulum_plant import InvertedPendulumPlant
-from .walk import FALL_DISTANCE_M, WalkResult, extract_events
+from .walk import WalkResult, simulate_walking
 
 #: The IK ports logged every control tick besides :data:`~simreg_drake.diagram.LOGGED_PORTS`.
 IK_LOGGED_PORTS = (
@@ -276,68 +273,8 @@ class MightyWalkResult(WalkResult):
 
 def simulate_walking_diagram(walking: WalkingDiagram, duration_s: float, progress=None,
                              realtime_rate: float | None = None, fall_check=None):
-    """Simulates a built walking diagram like :func:`~simreg_drake.walk.run_walk` does.
-
-    Returns (WalkResult, the simulator's context, every log's data by name
-    as (n, size) arrays).  Proposed to move into walk.py, with ``run_walk``
-    = this on ``build_walking_diagram(config)``.  ``fall_check(context)``,
-    if given, is called every step after the COM test and returns a reason
-    (str) when the robot has fallen, else None.  The COM comes from the
-    ``com_state_output`` of the system ``walking.com_source``.
-    """
-    config = walking.config
-    if not (isinstance(duration_s, (int, float)) and math.isfinite(duration_s) and duration_s > 0):
-        raise ConfigError(f"duration: must be > 0 s, got {duration_s}")
-    diagram = walking.diagram
-    simulator = Simulator(diagram)
-    context = simulator.get_mutable_context()
-    walking.initialize(context)
-    simulator.get_mutable_integrator().set_maximum_step_size(config.control_period_s)
-    simulator.get_mutable_integrator().set_target_accuracy(1e-8)
-    if realtime_rate:
-        simulator.set_target_realtime_rate(realtime_rate)
-    plant, saturator = walking.system(getattr(walking, "com_source", "plant")), walking.system("zmp_saturator")
-    plant_context = plant.GetMyContextFromRoot(context)
-    sat_context = saturator.GetMyContextFromRoot(context)
-    fell = {"value": False}
-
-    def monitor(ctx):
-        s = plant.com_state_output.Eval(plant_context)
-        zmp = saturator.desired_zmp_output.Eval(sat_context)
-        if not np.all(np.isfinite(s)) or math.hypot(s[0] - zmp[0], s[1] - zmp[1]) > FALL_DISTANCE_M:
-            fell["value"] = True
-            return EventStatus.ReachedTermination(diagram, "fell")
-        if fall_check is not None:
-            reason = fall_check(ctx)
-            if reason:
-                fell["value"] = True
-                return EventStatus.ReachedTermination(diagram, f"fell: {reason}")
-        return EventStatus.Succeeded()
-
-    simulator.set_monitor(monitor)
-    simulator.Initialize()
-    t_wall = time.perf_counter()
-    while context.get_time() < duration_s - 1e-12 and not fell["value"]:
-        status = simulator.AdvanceTo(min(duration_s, context.get_time() + 0.1))
-        if progress is not None:
-            progress(context.get_time())
-        if status.reason() == status.ReturnReason.kReachedTerminationCondition:
-            break
-    wall = time.perf_counter() - t_wall
-    logs = {name: sink.FindLog(context) for name, sink in walking.loggers.items()}
-    t = logs["gait_state"].sample_times()
-    n = len(t)
-    data = {name: log.data().T[:n] for name, log in logs.items()}
-    result = WalkResult(
-        config=config, t=t, reference_com=data["reference_com"], com_state=data["com_state"],
-        simulated_zmp=data["simulated_zmp"], desired_zmp=data["desired_zmp"],
-        foot_targets=data["foot_targets"], foot_positions=data["foot_positions"],
-        gait_state=data["gait_state"], support=data["support"],
-        sim_time=float(context.get_time()), wall_time=wall, fell=fell["value"])
-    if not np.all(np.isfinite(result.com_state)):
-        result.fell = True
-    result.events = extract_events(result.t, result.gait_state)
-    return result, context, data
+    """:func:`simreg_drake.walk.simulate_walking` (kept under this name for callers of this module)."""
+    return simulate_walking(walking, duration_s, progress, realtime_rate, fall_check)
 
 
 def run_mighty_walk(config: WalkConfig, duration_s: float, meshcat: Meshcat | None = None, progress=None, *,

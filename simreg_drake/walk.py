@@ -143,16 +143,35 @@ def run_walk(config: WalkConfig, duration_s: float, progress=None) -> WalkResult
     than :data:`FALL_DISTANCE_M` from the desired ZMP.  Interrupted by
     Ctrl-C (KeyboardInterrupt) during the simulation, it returns what was
     simulated so far with ``partial`` set (the interrupt propagates if
-    nothing was logged yet).
+    nothing was logged yet).  See :func:`simulate_walking`.
+    """
+    config.validate()
+    _check_duration(duration_s)
+    return simulate_walking(build_walking_diagram(config), duration_s, progress)[0]
+
+
+def _check_duration(duration_s):
+    if not (isinstance(duration_s, (int, float)) and math.isfinite(duration_s) and duration_s > 0):
+        raise ConfigError(f"duration: must be > 0 s, got {duration_s}")
+
+
+def simulate_walking(walking, duration_s: float, progress=None, realtime_rate: float | None = None,
+                     fall_check=None):
+    """Simulates any built walking diagram (pendulum, mighty replay, full body) and collects its logs.
+
+    Returns (WalkResult, the simulator's context, every log's data by name as
+    (n, size) arrays).  The COM for the fall test is the ``com_state_output``
+    of the system named ``walking.com_source`` (default ``plant``);
+    ``fall_check(context)``, if given, is called every step too and returns
+    a reason (str) once the robot has fallen, else None.  ``realtime_rate``
+    (e.g. 1.0) slows the run down for a live view.
 
     Integration: Drake's RK3 with fixed steps of :func:`integration_step`
     (one step per control tick by default), so the integrator never steps
     across a tick.
     """
-    config.validate()
-    if not (isinstance(duration_s, (int, float)) and math.isfinite(duration_s) and duration_s > 0):
-        raise ConfigError(f"duration: must be > 0 s, got {duration_s}")
-    walking = build_walking_diagram(config)
+    config = walking.config
+    _check_duration(duration_s)
     diagram = walking.diagram
     simulator = Simulator(diagram)
     context = simulator.get_mutable_context()
@@ -161,22 +180,29 @@ def run_walk(config: WalkConfig, duration_s: float, progress=None) -> WalkResult
     ApplySimulatorConfig(SimulatorConfig(
         integration_scheme="runge_kutta3", use_error_control=False,
         max_step_size=integration_step(config, observer.observer_bandwidth_radps)), simulator)
-    plant = walking.system("plant")
+    if realtime_rate:
+        simulator.set_target_realtime_rate(realtime_rate)
+    com_system = walking.system(getattr(walking, "com_source", "plant"))
     saturator = walking.system("zmp_saturator")
-    plant_context = plant.GetMyContextFromRoot(context)
+    com_context = com_system.GetMyContextFromRoot(context)
     sat_context = saturator.GetMyContextFromRoot(context)
-    com_port, zmp_port = plant.com_state_output, saturator.desired_zmp_output
-    fell = {"value": False}
+    com_port, zmp_port = com_system.com_state_output, saturator.desired_zmp_output
+    fell = {"value": False, "reason": ""}
     succeeded = EventStatus.Succeeded()
 
     def monitor(ctx):
-        x, y, vx, vy = com_port.Eval(plant_context).tolist()
+        x, y, vx, vy = com_port.Eval(com_context).tolist()
         zx, zy = zmp_port.Eval(sat_context).tolist()
         # Written so that a NaN anywhere counts as a fall.
-        if math.hypot(x - zx, y - zy) <= FALL_DISTANCE_M and math.isfinite(vx + vy):
-            return succeeded
-        fell["value"] = True
-        return EventStatus.ReachedTermination(diagram, "fell")
+        if not (math.hypot(x - zx, y - zy) <= FALL_DISTANCE_M and math.isfinite(vx + vy)):
+            fell["value"] = True
+            return EventStatus.ReachedTermination(diagram, "fell")
+        if fall_check is not None:
+            reason = fall_check(ctx)
+            if reason:
+                fell["value"], fell["reason"] = True, reason
+                return EventStatus.ReachedTermination(diagram, f"fell: {reason}")
+        return succeeded
 
     simulator.set_monitor(monitor)
     simulator.Initialize()
@@ -207,20 +233,17 @@ def run_walk(config: WalkConfig, duration_s: float, progress=None) -> WalkResult
     if interrupted and n == 0:
         raise KeyboardInterrupt
     t = logs["gait_state"].sample_times()[:n]
-
-    def data(name):
-        return logs[name].data().T[:n]
-
+    data = {name: log.data().T[:n] for name, log in logs.items()}
     result = WalkResult(
-        config=config, t=t, reference_com=data("reference_com"), com_state=data("com_state"),
-        simulated_zmp=data("simulated_zmp"), desired_zmp=data("desired_zmp"),
-        foot_targets=data("foot_targets"), foot_positions=data("foot_positions"),
-        gait_state=data("gait_state"), support=data("support"),
+        config=config, t=t, reference_com=data["reference_com"], com_state=data["com_state"],
+        simulated_zmp=data["simulated_zmp"], desired_zmp=data["desired_zmp"],
+        foot_targets=data["foot_targets"], foot_positions=data["foot_positions"],
+        gait_state=data["gait_state"], support=data["support"],
         sim_time=float(context.get_time()), wall_time=wall, fell=fell["value"], partial=interrupted)
     if not np.all(np.isfinite(result.com_state)):
         result.fell = True
     result.events = extract_events(result.t, result.gait_state)
-    return result
+    return result, context, data
 
 
 # ----------------------------------------------------------------------------
