@@ -1,9 +1,13 @@
 """mighty in Drake's full dynamics: the simulated regulator closing its loop on a MultibodyPlant.
 
-``--model mighty-dynamic``.  The paper replays its walk kinematically ("the
-fullbody dynamics is not considered"); here mighty's MultibodyPlant, with
-ground contact and PD-servoed joints within their stall torques, is the
-plant, and the controller reads back what the plant measures.
+The paper replays its walk kinematically ("the fullbody dynamics is not
+considered"); here mighty's MultibodyPlant, with ground contact and
+PD-servoed joints within their stall torques, is the plant, and the
+controller reads back what the plant measures.
+
+Status: standing works (tests/test_full_body_groundwork.py); walking takes
+its first step and then falls within a few steps, so the command line does
+not offer this model yet (see the README, "Full-body dynamics").
 
 Loop (every control tick, 1 kHz):
 
