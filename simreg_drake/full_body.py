@@ -45,14 +45,13 @@ from pydrake.multibody.tree import JointActuatorIndex, PdControllerGains
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import MatrixGain, StateInterpolatorWithDiscreteDerivative, VectorLogSink
 
-from . import gait_state as gs
 from . import mighty
 from .com_estimator import ComEstimator
 from .config import WalkConfig
 from .contact_zmp import ContactZmpSensor
 from .diagram import LOGGED_PORTS, WalkingDiagram, add_walking_controller
 from .ik_observer import IkObserver
-from .markers import WalkMarkers
+from .markers import WalkMarkers, connect_walk_markers
 from .mighty_diagram import IK_LOGGED_PORTS, set_replay_camera, simulate_walking_diagram, validate_mighty_config
 from .walk import WalkResult
 
@@ -190,12 +189,7 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
             newtons_per_meter=200.0, radius=0.002))
         contact_vis.set_name("contact_visualizer")
         markers = builder.AddNamedSystem("markers", WalkMarkers(meshcat, config))
-        sat, reg = systems["zmp_saturator"], systems["simulated_regulator"]
-        builder.Connect(gait.reference_com_output, markers.reference_com_input)
-        builder.Connect(reg.simulated_zmp_output, markers.simulated_zmp_input)
-        builder.Connect(sat.desired_zmp_output, markers.desired_zmp_input)
-        builder.Connect(gait.support_output, markers.support_input)
-        builder.Connect(obs.desired_com_output, markers.desired_com_input)
+        connect_walk_markers(builder, markers, systems)
         set_replay_camera(meshcat, config)
 
     period = config.control_period_s if log_period_s is None else log_period_s

@@ -312,3 +312,13 @@ def static_html_commands(html: str) -> list[dict]:
         value, _ = _unpack(base64.b64decode(payload), 0)
         commands.append(value)
     return commands
+
+
+def connect_walk_markers(builder, markers: WalkMarkers, systems: dict) -> None:
+    """Wires the markers to the controller blocks of :func:`~simreg_drake.diagram.add_walking_controller`."""
+    gait, sat = systems["gait_transition"], systems["zmp_saturator"]
+    builder.Connect(gait.reference_com_output, markers.reference_com_input)
+    builder.Connect(systems["simulated_regulator"].simulated_zmp_output, markers.simulated_zmp_input)
+    builder.Connect(sat.desired_zmp_output, markers.desired_zmp_input)
+    builder.Connect(gait.support_output, markers.support_input)
+    builder.Connect(systems["ip_observer"].desired_com_output, markers.desired_com_input)

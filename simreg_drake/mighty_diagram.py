@@ -23,7 +23,7 @@ from .config import WalkConfig
 from .diagram import LOGGED_PORTS, WalkingDiagram, add_port_loggers, add_walking_controller
 from .errors import ConfigError
 from .ik_observer import IkObserver
-from .markers import WalkMarkers
+from .markers import WalkMarkers, connect_walk_markers
 from .pendulum_plant import InvertedPendulumPlant
 from .walk import WalkResult, simulate_walking
 
@@ -196,12 +196,7 @@ def build_mighty_replay_diagram(config: WalkConfig, meshcat: Meshcat | None = No
         visualizer = MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat, MeshcatVisualizerParams())
         visualizer.set_name("meshcat_visualizer")
         markers = builder.AddNamedSystem("markers", WalkMarkers(meshcat, config))
-        sat, reg = systems["zmp_saturator"], systems["simulated_regulator"]
-        builder.Connect(gait.reference_com_output, markers.reference_com_input)
-        builder.Connect(reg.simulated_zmp_output, markers.simulated_zmp_input)
-        builder.Connect(sat.desired_zmp_output, markers.desired_zmp_input)
-        builder.Connect(gait.support_output, markers.support_input)
-        builder.Connect(obs.desired_com_output, markers.desired_com_input)
+        connect_walk_markers(builder, markers, systems)
         if set_camera:
             set_replay_camera(meshcat, config)
 
