@@ -26,6 +26,7 @@ from .errors import ConfigError
 #: walks at every stride from 0.1 to 0.3 m (see README, "Readings").
 READINGS = ("modified", "literal")
 FEET = ("left", "right")
+SWING_PROFILES = ("ellipse", "box")
 
 
 @dataclass
@@ -46,6 +47,25 @@ class FullBodyConfig:
     """A foot is on the ground when its normal force exceeds this."""
     fall_height_fraction: float = 0.7
     """Fallen when the torso is lower than this fraction of its standing height."""
+    feedforward: bool = False
+    """Beyond the paper: add to the PD servos the joint torques of the
+    inverse dynamics of the desired motion (the IK's pose, its velocities
+    and accelerations resolved from the desired COM and feet), the ground
+    reaction shared between the grounded feet after the desired ZMP.
+    Without it the servos sag under load (the COM 1 mm, the stance ankle
+    tilting the whole robot) and the swing leg lags its target by
+    centimetres."""
+    feedforward_cop_margin_m: float = 0.006
+    """With ``feedforward``: the centre of pressure the feed-forward asks of
+    a foot stays this far (m) inside the real sole, so the feed-forward
+    never tips a foot over its edge."""
+    momentum_compensation: bool = False
+    """Beyond the paper (needs ``feedforward``): the ZMP offset that the
+    angular momentum of the desired motion (mostly the swinging leg's)
+    causes, -dL/dt / (m g), is taken out of the ZMP driving the IP observer,
+    so the desired COM moves to compensate it and the real ZMP is the
+    desired one (the pendulum has no swinging leg; mighty's legs are 44 %
+    of its mass)."""
 
     def validate(self) -> "FullBodyConfig":
         for name in ("time_step_s", "kp_nm_per_rad", "kd_nms_per_rad", "friction",
@@ -56,6 +76,14 @@ class FullBodyConfig:
         v = self.fall_height_fraction
         if not _finite(v) or not 0.0 < v < 1.0:
             raise ConfigError(f"full_body.fall_height_fraction: must be in (0, 1), got {v}")
+        for name in ("feedforward", "momentum_compensation"):
+            if not isinstance(getattr(self, name), bool):
+                raise ConfigError(f"full_body.{name}: must be true or false, got {getattr(self, name)!r}")
+        v = self.feedforward_cop_margin_m
+        if not _finite(v) or not 0.0 <= v < 0.03:
+            raise ConfigError(f"full_body.feedforward_cop_margin_m: must be in [0, 0.03) m, got {v}")
+        if self.momentum_compensation and not self.feedforward:
+            raise ConfigError("full_body.momentum_compensation: needs full_body.feedforward")
         return self
 
 
@@ -97,6 +125,31 @@ class WalkConfig:
     swing_height_m: float = 0.01
     filter_tau_s: float = 0.02
     """Time constant of the 1/(tau s + 1)^2 filter on the foot targets."""
+    swing_profile: str = "ellipse"
+    """``ellipse``: eq. (9), z = 2 h sqrt(theta (1 - theta)) (the paper).
+    ``box``, beyond the paper, for the full-body model: the foot rises to h
+    over the first 20 % of theta (smoothstep, no vertical jump at lift-off),
+    stays at h, and comes down over the last 10 % as h (1 - u^2): the
+    ellipse leaves the ground and lands with infinite vertical speed and
+    skims the ground over its last tenth, where a real foot, a few mm low
+    from servo compliance, catches the ground short of its target; with a
+    foot decelerating onto its landing point the box lands at zero
+    vertical speed."""
+    foot_max_speed_mps: float = 0.0
+    """Beyond the paper: with this and ``foot_max_accel_mps2`` > 0 the foot
+    targets are followed by a speed- and acceleration-bounded trajectory
+    (:mod:`~simreg_drake.foot_trajectory`) instead of the 1/(tau s + 1)^2
+    filter, whose response to a stride-long jump of the target starts at
+    stride / tau^2 (250 m/s^2) -- more than a real leg can do, and a
+    swinging leg that fast moves the real ZMP by decimetres.  0 disables
+    (the paper's filter)."""
+    foot_max_accel_mps2: float = 0.0
+    """Beyond the paper: the acceleration bound of ``foot_max_speed_mps``."""
+    land_on_circle: bool = False
+    """Beyond the paper: the kicking foot's target is kept inside the
+    landing circle of eq. (10), so the foot comes to rest on the circle
+    (theta = 1) instead of crossing it at full speed: it lands without
+    sliding (the paper's feet are points and land at any speed)."""
 
     # --- goal-state transition (eq. 11) ---
     r: float = 0.9
@@ -157,6 +210,17 @@ class WalkConfig:
         if not _finite(v) or v < 0:
             raise ConfigError(f"swing_height_m: must be >= 0 m, got {v}")
         _positive(self, "filter_tau_s")
+        if self.swing_profile not in SWING_PROFILES:
+            raise ConfigError(f"swing_profile: must be one of {SWING_PROFILES}, got {self.swing_profile!r}")
+        for name in ("foot_max_speed_mps", "foot_max_accel_mps2"):
+            v = getattr(self, name)
+            if not _finite(v) or v < 0:
+                raise ConfigError(f"{name}: must be >= 0 (0 disables), got {v}")
+        if (self.foot_max_speed_mps > 0) != (self.foot_max_accel_mps2 > 0):
+            raise ConfigError("foot_max_speed_mps, foot_max_accel_mps2: set both (> 0) or neither (0), got "
+                              f"{self.foot_max_speed_mps} and {self.foot_max_accel_mps2}")
+        if not isinstance(self.land_on_circle, bool):
+            raise ConfigError(f"land_on_circle: must be true or false, got {self.land_on_circle!r}")
         if not _finite(self.r) or not 0.0 < self.r < 1.0:
             raise ConfigError(f"r: must be in (0, 1) (eq. 11), got {self.r}")
         if not _finite(self.stride_m) or self.stride_m < 0:
@@ -287,7 +351,7 @@ def load_config_text(text: str, source: str = "<string>") -> WalkConfig:
         try:
             yaml_load_typed(schema=WalkConfig, data=yaml.safe_dump({key: value}))
         except Exception:
-            expected = {int: "an integer", float: "a number", str: "a string",
+            expected = {int: "an integer", float: "a number", str: "a string", bool: "true or false",
                         FullBodyConfig: f"a mapping of {sorted(FullBodyConfig.__dataclass_fields__)}"}.get(
                 fields[key].type, "a list of numbers")
             raise ConfigError(f"{key}: must be {expected}, got {value!r}") from None

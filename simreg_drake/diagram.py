@@ -3,10 +3,11 @@
 from dataclasses import dataclass
 
 from pydrake.systems.framework import Diagram, DiagramBuilder
-from pydrake.systems.primitives import VectorLogSink, ZeroOrderHold
+from pydrake.systems.primitives import Adder, VectorLogSink, ZeroOrderHold
 
 from .config import WalkConfig
 from .foot_planner import FootPlanner
+from .foot_trajectory import BoundedFootTrajectory
 from .gait_transition import GaitTransition
 from .ip_observer import IpObserver
 from .low_pass_filter import FootTargetFilter
@@ -52,12 +53,17 @@ class WalkingDiagram:
         self.diagram.GetMutableSubsystemContext(hold, context).SetDiscreteState(feet)
 
 
-def add_walking_controller(builder: DiagramBuilder, config: WalkConfig, com_state_port, zmp_input_port):
+def add_walking_controller(builder: DiagramBuilder, config: WalkConfig, com_state_port, zmp_input_port,
+                           observer_zmp_offset_port=None):
     """Adds the controller blocks of Fig. 8 and wires them to a plant's ports.
 
     ``com_state_port`` is an output [x, y, xdot, ydot] of the measured COM;
     ``zmp_input_port`` the plant input that realises the desired ZMP (or
-    None).  Returns a dict of the added systems by name.
+    None).  ``observer_zmp_offset_port`` (beyond the paper, the full-body
+    model's momentum compensation; None for the paper): an output (2, m)
+    added to the desired ZMP that drives the IP observer only, in a Drake
+    ``Adder`` named ``observer_zmp``.  Returns a dict of the added systems
+    by name.
     """
     config.validate()
     s = {}
@@ -69,7 +75,12 @@ def add_walking_controller(builder: DiagramBuilder, config: WalkConfig, com_stat
     # the continuous filters see a piecewise-constant input.
     s["foot_target_hold"] = builder.AddNamedSystem(
         "foot_target_hold", ZeroOrderHold(config.control_period_s, 4))
-    s["foot_filter"] = builder.AddNamedSystem("foot_filter", FootTargetFilter(config.filter_tau_s, 4))
+    if config.foot_max_speed_mps > 0.0:
+        # Beyond the paper (config ``foot_max_speed_mps``): a bounded trajectory replaces the filter.
+        s["foot_filter"] = builder.AddNamedSystem("foot_filter", BoundedFootTrajectory(
+            config.control_period_s, config.foot_max_speed_mps, config.foot_max_accel_mps2, 4))
+    else:
+        s["foot_filter"] = builder.AddNamedSystem("foot_filter", FootTargetFilter(config.filter_tau_s, 4))
     s["swing_foot"] = builder.AddNamedSystem("swing_foot", SwingFootTrajectory(config))
     s["ip_observer"] = builder.AddNamedSystem("ip_observer", IpObserver(config, config.observer_bandwidth_radps))
 
@@ -83,8 +94,15 @@ def add_walking_controller(builder: DiagramBuilder, config: WalkConfig, com_stat
     builder.Connect(gait.support_output, sat.support_input)
     builder.Connect(reg.simulated_zmp_output, sat.simulated_zmp_input)
     builder.Connect(reg.simulated_zmp_output, plan.simulated_zmp_input)
-    for port in (reg.desired_zmp_input, gait.desired_zmp_input, plan.desired_zmp_input, obs.desired_zmp_input):
+    for port in (reg.desired_zmp_input, gait.desired_zmp_input, plan.desired_zmp_input):
         builder.Connect(sat.desired_zmp_output, port)
+    if observer_zmp_offset_port is None:
+        builder.Connect(sat.desired_zmp_output, obs.desired_zmp_input)
+    else:
+        s["observer_zmp"] = builder.AddNamedSystem("observer_zmp", Adder(2, 2))
+        builder.Connect(sat.desired_zmp_output, s["observer_zmp"].get_input_port(0))
+        builder.Connect(observer_zmp_offset_port, s["observer_zmp"].get_input_port(1))
+        builder.Connect(s["observer_zmp"].get_output_port(), obs.desired_zmp_input)
     if zmp_input_port is not None:
         builder.Connect(sat.desired_zmp_output, zmp_input_port)
     builder.Connect(gait.gait_state_output, plan.gait_state_input)

@@ -1,5 +1,7 @@
 """Foot location from the simulated ZMP (section II-B, eq. 6-8)."""
 
+import math
+
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
@@ -89,4 +91,22 @@ class FootPlanner(LeafSystem):
             targets[2 * k:2 * k + 2] = _plan_xy(
                 self._cfg, com[0], com[1], sx, sy, dx, dy, g[gs.LEFT_X + 2 * p], g[gs.LEFT_Y + 2 * p],
                 feet[2 * k], feet[2 * k + 1], k == gs.LEFT)
+            if self._cfg.land_on_circle:
+                targets[2 * k:2 * k + 2] = within_landing_circle(
+                    targets[2 * k], targets[2 * k + 1], g[gs.KICK0_X], g[gs.KICK0_Y], g[gs.RADIUS])
         output.SetFromVector(targets)
+
+
+def within_landing_circle(x: float, y: float, x0: float, y0: float, radius: float) -> list:
+    """Beyond the paper (``land_on_circle``): (x, y) moved onto the landing circle of eq. (10) if outside it.
+
+    The circle is centred on p_K0 = (x0, y0) with the landing radius; the
+    point is put a hair (1e-9 relative) outside it so that a foot resting on
+    it has theta = 1 despite rounding.  Plain floats, m.
+    """
+    dx, dy = x - x0, y - y0
+    d = math.hypot(dx, dy)
+    reach = radius * (1.0 + 1e-9)
+    if d <= reach or d == 0.0:
+        return [x, y]
+    return [x0 + dx * reach / d, y0 + dy * reach / d]

@@ -194,3 +194,29 @@ def swing_height(theta: float, h: float) -> float:
     """Eq. (9): d z_K = 2 h sqrt(theta (1 - theta)); apex h at theta = 1/2, 0 at 0 and 1."""
     theta = min(max(theta, 0.0), 1.0)
     return 2.0 * h * math.sqrt(theta * (1.0 - theta))
+
+
+BOX_RISE = 0.2
+"""``box`` swing profile: fraction of theta over which the foot rises to h."""
+BOX_DESCENT = 0.1
+"""``box`` swing profile: last fraction of theta over which it comes down."""
+
+
+def box_swing_height(theta: float, h: float) -> float:
+    """Beyond the paper (``swing_profile: box``): rise, hold h, land with zero slope in height.
+
+    z = h s(u) with the smoothstep s(u) = u^2 (3 - 2 u), u = theta / BOX_RISE,
+    over the first BOX_RISE of theta; h up to 1 - BOX_DESCENT; then
+    h (1 - u^2), u = (theta - 1 + BOX_DESCENT) / BOX_DESCENT.  Continuous
+    with a continuous slope at lift-off; at theta = 1 the height is 0 with a
+    finite slope, so a foot that decelerates onto its landing point
+    (theta rate -> 0) touches down with zero vertical speed.
+    """
+    theta = min(max(theta, 0.0), 1.0)
+    if theta < BOX_RISE:
+        u = theta / BOX_RISE
+        return h * u * u * (3.0 - 2.0 * u)
+    if theta <= 1.0 - BOX_DESCENT:
+        return h
+    u = (theta - 1.0 + BOX_DESCENT) / BOX_DESCENT
+    return h * (1.0 - u * u)

@@ -4,7 +4,7 @@ from pydrake.systems.framework import LeafSystem
 
 from . import gait_state as gs
 from .config import WalkConfig
-from .kernels import swing_height, swing_progress
+from .kernels import box_swing_height, swing_height, swing_progress
 
 
 class SwingFootTrajectory(LeafSystem):
@@ -31,6 +31,8 @@ class SwingFootTrajectory(LeafSystem):
     def __init__(self, config: WalkConfig):
         super().__init__()
         self._h = config.validate().swing_height_m
+        # Beyond the paper (config ``swing_profile``): the box profile for the full-body model.
+        self._height = box_swing_height if config.swing_profile == "box" else swing_height
         self.gait_state_input = self.DeclareVectorInputPort("gait_state", gs.SIZE)
         self.filtered_foot_positions_input = self.DeclareVectorInputPort("filtered_foot_positions", 4)
         self.foot_positions_output = self.DeclareVectorOutputPort(
@@ -46,5 +48,5 @@ class SwingFootTrajectory(LeafSystem):
             p = feet[2 * k:2 * k + 2]
             theta = swing_progress(p, g[gs.KICK0_X:gs.KICK0_Y + 1], g[gs.RADIUS])
             out[3 * k:3 * k + 2] = p
-            out[3 * k + 2] = swing_height(theta, self._h)
+            out[3 * k + 2] = self._height(theta, self._h)
         output.SetFromVector(out)

@@ -43,9 +43,42 @@ def screenshot(html, png, profile_dir) -> np.ndarray:
            "--use-gl=angle", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
            "--virtual-time-budget=5000", f"--user-data-dir={profile_dir}", f"--screenshot={png}",
            "--window-size=800,600", f"file://{html}"]
-    done = subprocess.run(cmd, capture_output=True, text=True, timeout=180)
-    assert png.is_file(), f"chromium wrote no screenshot (exit {done.returncode}): {done.stderr[-2000:]}"
-    return np.asarray(Image.open(png).convert("RGB")).astype(int)
+    err = ""
+    for attempt in range(2):  # headless Chromium occasionally hangs on a loaded machine: one retry
+        attempt_cmd = cmd if attempt == 0 else [c + "-retry" if c.startswith("--user-data-dir=") else c
+                                                for c in cmd]
+        err = _run_until_screenshot(attempt_cmd, png)
+        if png.is_file() and png.stat().st_size > 0:
+            return np.asarray(Image.open(png).convert("RGB")).astype(int)
+    pytest.fail(f"chromium wrote no screenshot in two tries: {err[-2000:]}")
+
+
+def _run_until_screenshot(cmd, png, timeout_s: float = 120.0) -> str:
+    """Runs Chromium until it exits or its screenshot is written and stable; returns its stderr."""
+    import signal
+    import tempfile
+    import time
+
+    with tempfile.TemporaryFile("w+") as log:
+        proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=log, start_new_session=True)
+        start, last_size, stable_since = time.monotonic(), -1, None
+        try:
+            while proc.poll() is None and time.monotonic() - start < timeout_s:
+                time.sleep(0.2)
+                size = png.stat().st_size if png.is_file() else -1
+                if size > 0 and size == last_size:
+                    stable_since = stable_since or time.monotonic()
+                    if time.monotonic() - stable_since > 1.0:
+                        break  # written; Chromium sometimes lingers after writing it
+                else:
+                    stable_since = None
+                last_size = size
+        finally:
+            if proc.poll() is None:
+                os.killpg(proc.pid, signal.SIGKILL)
+                proc.wait()
+        log.seek(0)
+        return log.read()
 
 
 def robot_pixels(image: np.ndarray) -> int:
