@@ -1,4 +1,4 @@
-"""Benchmarks of the pendulum walk (``simreg-drake bench``).
+"""Benchmarks of the pendulum walk and of the full-body model (``simreg-drake bench``).
 
 Every figure is measured in this one process, ``repeats`` times, and shown as
 the median with its min-max spread:
@@ -11,6 +11,9 @@ the median with its min-max spread:
   written as a plain Python loop (the limit a Diagram can approach).
 * **controller tick**: the cost of one 1 kHz tick of the controller systems
   (plant, monitor and loggers excluded): see :func:`controller_tick_cost`.
+* **full body**: the real-time factor of mighty in full dynamics standing
+  and walking, and the share of its wall time that the MultibodyPlant
+  takes (:func:`time_full_body`).
 * **scaling**: the simulator loop for 10, 20 and 40 s simulated with
   ``steps`` large enough to keep walking the whole time, and the time to
   build the Diagram.
@@ -362,6 +365,84 @@ def time_build(config: WalkConfig, repeats: int) -> dict:
     return {"build": build, "setup": setup}
 
 
+def plant_alone(config: WalkConfig, duration_s: float) -> float:
+    """Wall time (s) of mighty's MultibodyPlant alone standing ``duration_s`` s: the plant's share.
+
+    The full-body diagram's plant (same step, contact geometry, PD servos),
+    with its desired state fixed at the controller's standing pose and no
+    feed-forward: the cost of the physics with both soles in contact, and
+    nothing in Python.
+    """
+    import warnings
+
+    from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
+    from pydrake.multibody.tree import JointActuatorIndex, PdControllerGains
+    from pydrake.systems.analysis import Simulator
+    from pydrake.systems.framework import DiagramBuilder
+
+    from . import mighty
+    from .full_body import add_ground_and_sole_contacts, exclude_sole_boxes_from_contact
+    from .ik_observer import IkObserver
+    fb = config.full_body
+    builder = DiagramBuilder()
+    plant, scene_graph = AddMultibodyPlant(MultibodyPlantConfig(
+        time_step=fb.time_step_s, discrete_contact_approximation="sap", contact_model="point"), builder)
+    instance = mighty.add_mighty(plant)
+    soles = add_ground_and_sole_contacts(plant, config)
+    for i in range(plant.num_actuators()):
+        plant.get_mutable_joint_actuator(JointActuatorIndex(i)).set_controller_gains(
+            PdControllerGains(p=fb.kp_nm_per_rad, d=fb.kd_nms_per_rad))
+    plant.Finalize()
+    exclude_sole_boxes_from_contact(scene_graph, plant, soles)
+    diagram = builder.Build()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        q0 = IkObserver(config).initial_positions()
+    simulator = Simulator(diagram)
+    pc = plant.GetMyMutableContextFromRoot(simulator.get_mutable_context())
+    plant.SetPositions(pc, q0)
+    joints = [plant.get_joint_actuator(JointActuatorIndex(i)).joint() for i in range(plant.num_actuators())]
+    desired = np.concatenate([[q0[j.position_start()] for j in joints], np.zeros(len(joints))])
+    plant.get_desired_state_input_port(instance).FixValue(pc, desired)
+    plant.get_actuation_input_port(instance).FixValue(pc, np.zeros(plant.num_actuated_dofs(instance)))
+    simulator.Initialize()
+    t0 = time.perf_counter()
+    simulator.AdvanceTo(duration_s)
+    return time.perf_counter() - t0
+
+
+def time_full_body(repeats: int, stand_s: float = 3.0, walk_s: float = 1.6) -> dict:
+    """The full-body mighty run: real-time factors standing and walking, and the plant's share.
+
+    ``stand``: :func:`~simreg_drake.config.mighty_dynamic_walk_config` with
+    no steps for ``stand_s``; ``walk``: its walk for ``walk_s`` (the first
+    two steps: the walk falls during its third or fourth, issue 4).  Wall
+    times are the simulator loops (``wall_time``); the plant's share is
+    :func:`plant_alone` over the standing run's loop (the rest is the
+    controller's Python systems, the IK, the sensors and the loggers).
+    """
+    import dataclasses
+    import warnings
+
+    from .config import mighty_dynamic_walk_config
+    from .full_body import run_mighty_dynamic_walk
+    base = mighty_dynamic_walk_config()
+    stand_cfg = dataclasses.replace(base, steps=0).validate()
+    out = {"stand_rtf": [], "walk_rtf": [], "plant_share": [], "plant_rtf": [], "walk_steps": []}
+    for _ in range(repeats):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            stand = run_mighty_dynamic_walk(stand_cfg, stand_s)
+            walk = run_mighty_dynamic_walk(base, walk_s)
+        plant = plant_alone(base, stand_s)
+        out["stand_rtf"].append(stand.sim_time / stand.wall_time)
+        out["walk_rtf"].append(walk.sim_time / walk.wall_time)
+        out["plant_rtf"].append(stand_s / plant)
+        out["plant_share"].append(plant / stand.wall_time)
+        out["walk_steps"].append((walk.summary()["steps"], walk.fell))
+    return out
+
+
 # ----------------------------------------------------------------------------
 # The table
 
@@ -392,8 +473,12 @@ def _fmt(scale):
 
 
 def run_bench(repeats: int = 5, walk_duration_s: float = 10.0, scaling=(10.0, 20.0, 40.0),
-              tick_iterations: int = 200, out=None) -> list:
-    """Measures every figure of the module docstring and prints the table to ``out`` (stdout)."""
+              tick_iterations: int = 200, out=None, full_body=(3.0, 1.6)) -> list:
+    """Measures every figure of the module docstring and prints the table to ``out`` (stdout).
+
+    ``full_body``: (standing, walking) simulated seconds of the full-body
+    figures, or None to leave them out.
+    """
     import platform
     out = out or sys.stdout
     cfg = WalkConfig(steps=6).validate()
@@ -425,6 +510,17 @@ def run_bench(repeats: int = 5, walk_duration_s: float = 10.0, scaling=(10.0, 20
     rows.append(BenchRow("diagram build (build_walking_diagram)", build["build"], "ms", 1e3))
     rows.append(BenchRow("simulator set-up (Simulator + Initialize)", build["setup"], "ms", 1e3))
 
+    body = time_full_body(repeats, *full_body) if full_body else None
+    if body:
+        rows.append(BenchRow(f"full body (mighty-dynamic): standing {full_body[0]:g} s, real-time factor",
+                             body["stand_rtf"], "x", target=">= 1"))
+        rows.append(BenchRow(f"  walking, first {full_body[1]:g} s, real-time factor", body["walk_rtf"], "x",
+                             target=">= 1"))
+        rows.append(BenchRow("  MultibodyPlant alone standing, real-time factor", body["plant_rtf"], "x"))
+        rows.append(BenchRow("  plant share of the standing run's wall time", body["plant_share"], "%", 100.0))
+        rows.append(BenchRow("  the rest (Python systems, IK, sensors, loggers)",
+                             [1.0 - v for v in body["plant_share"]], "%", 100.0))
+
     table = [["figure", "median", "min - max", "unit", "target"]] + [r.cells() for r in rows]
     widths = [max(len(row[i]) for row in table) for i in range(5)]
     for i, row in enumerate(table):
@@ -445,6 +541,10 @@ def run_bench(repeats: int = 5, walk_duration_s: float = 10.0, scaling=(10.0, 20
     if scale:
         st = ", ".join(f"{d:g} s: {s[0]} steps{' FELL' if s[1] else ''}" for d, s in scale["steps"].items())
         print(f"scaling: steps = 1e6 so the robot walks the whole run ({st}).", file=out)
+    if body:
+        print("full body: simreg_drake.bench.time_full_body; the plant alone is the same MultibodyPlant (1 ms, "
+              "SAP, 8 contact spheres, PD servos) standing with fixed desired joint states "
+              "(simreg_drake.bench.plant_alone).", file=out)
     return rows
 
 

@@ -128,13 +128,11 @@ class WalkConfig:
     swing_profile: str = "ellipse"
     """``ellipse``: eq. (9), z = 2 h sqrt(theta (1 - theta)) (the paper).
     ``box``, beyond the paper, for the full-body model: the foot rises to h
-    over the first 20 % of theta (smoothstep, no vertical jump at lift-off),
-    stays at h, and comes down over the last 10 % as h (1 - u^2): the
-    ellipse leaves the ground and lands with infinite vertical speed and
-    skims the ground over its last tenth, where a real foot, a few mm low
-    from servo compliance, catches the ground short of its target; with a
-    foot decelerating onto its landing point the box lands at zero
-    vertical speed."""
+    over the first 20 % of theta and comes down over the last 30 %, both
+    smoothsteps (zero slope at lift-off and touchdown), holding h between:
+    the ellipse leaves the ground and lands with infinite vertical speed
+    and skims the ground over its last tenth, where a real foot, a few mm
+    low from servo compliance, catches the ground short of its target."""
     foot_max_speed_mps: float = 0.0
     """Beyond the paper: with this and ``foot_max_accel_mps2`` > 0 the foot
     targets are followed by a speed- and acceleration-bounded trajectory
@@ -272,6 +270,42 @@ def mighty_walk_config() -> WalkConfig:
     return WalkConfig(sole_toe_m=0.0564, sole_heel_m=0.0426, sole_side_m=0.036, foot_y_m=0.042,
                       inner_boundary_offset_m=0.072, stride_m=0.1, com_height_m=0.26,
                       max_foot_lag_m=0.08).validate()
+
+
+def mighty_dynamic_walk_config() -> WalkConfig:
+    """:func:`mighty_walk_config` for mighty in Drake's full dynamics (``full_body``); 20 steps.
+
+    Beyond the paper, each for a reason the kinematic replay does not see:
+
+    * the soles the controller knows (``sole_*``: 0.04 m to the toe,
+      0.035 m to the heel, 0.03 m to each side) lie inside mighty's real
+      sole (0.0564 / 0.0426 / 0.036 m, which carries the contact): the
+      paper's walk rides the desired ZMP on the sole's edge, where a real
+      foot starts to roll, and 4 cm ahead of the ankle is what mighty's
+      left ankle-pitch motor (2.8 N m stall in the model data) can still
+      hold under the robot's weight (2.2 N m);
+    * stride 0.07 m: at 0.1 m the COM runs more than 0.116 m ahead of
+      the rear foot before it can lift, out of the rear leg's reach;
+    * the swing foot follows a speed- and acceleration-bounded trajectory
+      (0.5 m/s, 3 m/s^2: the swinging leg, 22 % of the mass, then shifts
+      the ZMP by about 1 cm, against 7 cm with the paper's filter) that
+      comes to rest on the landing circle, with the ``box`` height profile
+      (1.5 cm), and is drawn along once it trails the COM by 1 cm;
+    * the servos get inverse-dynamics feed-forward (which keeps the soles'
+      centres of pressure within what mighty's feet and ankle motors can
+      take) and the IP observer compensates the swinging leg's angular
+      momentum.
+
+    The paper's gait parameters (r, poles) are kept.  Status (issue 4): it
+    stands, starts and takes three steps, then falls (README, "Full-body
+    dynamics").
+    """
+    base = mighty_walk_config()
+    return dataclasses.replace(
+        base, steps=20, stride_m=0.07, sole_toe_m=0.04, sole_heel_m=0.035, sole_side_m=0.03,
+        max_foot_lag_m=0.01, swing_height_m=0.015, swing_profile="box", foot_max_speed_mps=0.5,
+        foot_max_accel_mps2=3.0, land_on_circle=True,
+        full_body=dataclasses.replace(base.full_body, feedforward=True, momentum_compensation=True)).validate()
 
 
 def _finite(v) -> bool:

@@ -2,7 +2,8 @@
 
 import numpy as np
 from pydrake.multibody.plant import ContactResults
-from pydrake.systems.framework import LeafSystem
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import LeafSystem, ValueProducer
 
 from .errors import SimregError
 
@@ -54,7 +55,12 @@ class ContactZmpSensor(LeafSystem):
         self._threshold = contact_threshold_n
         self.contact_results_input = self.DeclareAbstractInputPort("contact_results",
                                                                    plant.get_contact_results_output_port().Allocate())
-        ticket = {self.contact_results_input.ticket()}
+        # The three outputs share one pass over the contact results per tick:
+        # [zmp x, zmp y, left normal force, right normal force].
+        self.measurement_cache = self.DeclareCacheEntry(
+            "measurement", ValueProducer(allocate=lambda: AbstractValue.Make(np.zeros(4)), calc=self._calc_measurement),
+            prerequisites_of_calc={self.contact_results_input.ticket()})
+        ticket = {self.measurement_cache.ticket()}
         self.measured_zmp_output = self.DeclareVectorOutputPort("measured_zmp", 2, self._calc_zmp,
                                                                 prerequisites_of_calc=ticket)
         self.foot_normal_forces_output = self.DeclareVectorOutputPort("foot_normal_forces", 2, self._calc_forces,
@@ -84,23 +90,23 @@ class ContactZmpSensor(LeafSystem):
             return np.zeros((0, 3)), np.zeros((0, 3)), np.zeros(0, dtype=int)
         return np.array(points), np.array(forces), np.array(feet)
 
+    def _calc_measurement(self, context, value):
+        points, forces, feet = self.contact_forces(self.contact_results_input.Eval(context))
+        m = np.zeros(4)
+        if len(points):
+            m[0:2], _ = center_of_pressure(points, forces)
+            for k in (0, 1):
+                m[2 + k] = forces[feet == k, 2].sum()
+        else:
+            m[0:2] = np.nan
+        value.set_value(m)
+
     def _calc_zmp(self, context, output):
-        points, forces, _ = self.contact_forces(self.contact_results_input.Eval(context))
-        zmp, _ = center_of_pressure(points, forces) if len(points) else (np.full(2, np.nan), 0.0)
-        output.SetFromVector(zmp)
+        output.SetFromVector(self.measurement_cache.Eval(context)[0:2])
 
     def _calc_forces(self, context, output):
-        _, forces, feet = self.contact_forces(self.contact_results_input.Eval(context))
-        out = np.zeros(2)
-        for k in (0, 1):
-            if len(feet):
-                out[k] = forces[feet == k, 2].sum()
-        output.SetFromVector(out)
+        output.SetFromVector(self.measurement_cache.Eval(context)[2:4])
 
     def _calc_contact(self, context, output):
-        _, forces, feet = self.contact_forces(self.contact_results_input.Eval(context))
-        out = np.zeros(2)
-        for k in (0, 1):
-            if len(feet) and forces[feet == k, 2].sum() > self._threshold:
-                out[k] = 1.0
-        output.SetFromVector(out)
+        m = self.measurement_cache.Eval(context)
+        output.SetFromVector([1.0 if m[2] > self._threshold else 0.0, 1.0 if m[3] > self._threshold else 0.0])

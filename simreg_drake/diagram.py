@@ -12,6 +12,7 @@ from .gait_transition import GaitTransition
 from .ip_observer import IpObserver
 from .low_pass_filter import FootTargetFilter
 from .pendulum_plant import InvertedPendulumPlant
+from .push import PushForce
 from .simulated_regulator import SimulatedRegulator
 from .swing_foot import SwingFootTrajectory
 from .zmp_saturator import ZmpSaturator
@@ -132,23 +133,33 @@ def add_port_loggers(builder: DiagramBuilder, systems: dict, ports, period_s: fl
 
 
 def build_walking_diagram(config: WalkConfig, meshcat=None, log_period_s: float | None = None,
-                          with_loggers: bool = True) -> WalkingDiagram:
+                          with_loggers: bool = True, pushes=(), plant_config: WalkConfig | None = None
+                          ) -> WalkingDiagram:
     """The paper's controller (Fig. 8) driving the inverted pendulum of section IV.
 
     Systems are named ``plant``, ``simulated_regulator``, ``zmp_saturator``,
     ``gait_transition``, ``foot_planner``, ``foot_target_hold``,
-    ``foot_filter``, ``swing_foot`` and ``ip_observer``; each port of
+    ``foot_filter``, ``swing_foot``, ``ip_observer`` and ``push_force``; each port of
     :data:`LOGGED_PORTS` is logged every ``log_period_s`` (default: the
     control period) into ``loggers[name]`` (Drake ``VectorLogSink``), unless
     ``with_loggers`` is False (the diagram pictures leave them out).
     ``meshcat`` is accepted for a common factory signature; the pendulum
     diagram draws nothing.
+
+    ``push_force`` (:class:`~simreg_drake.push.PushForce`) drives the
+    plant's ``external_force`` with ``pushes`` (default none; change them
+    per context with ``push_force.set_pushes``).  ``plant_config`` (default
+    ``config``) gives the plant its own mass and COM height, for model
+    errors: the controller keeps ``config``.
     """
     config.validate()
     builder = DiagramBuilder()
-    plant = builder.AddNamedSystem("plant", InvertedPendulumPlant(config))
+    plant = builder.AddNamedSystem("plant", InvertedPendulumPlant(
+        config if plant_config is None else plant_config.validate()))
     systems = add_walking_controller(builder, config, plant.com_state_output, plant.zmp_input)
     systems["plant"] = plant
+    systems["push_force"] = builder.AddNamedSystem("push_force", PushForce(pushes))
+    builder.Connect(systems["push_force"].external_force_output, plant.external_force_input)
     period = config.control_period_s if log_period_s is None else log_period_s
     loggers = add_port_loggers(builder, systems, LOGGED_PORTS if with_loggers else (), period)
     diagram = builder.Build()

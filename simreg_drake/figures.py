@@ -35,11 +35,69 @@ def _figure(r, t_max, title):
             for ax in axes:
                 ax.axvline(e["t"], color="gray", lw=0.5, alpha=0.5,
                            ls="-" if e["event"] == "touchdown" else ":")
+    for p in getattr(r, "pushes", ()):
+        if t_max is None or p.t_s <= t_max:
+            for axis, ax in enumerate(axes):
+                _push_arrow(ax, r, p, axis)
     axes[0].legend(loc="upper left", fontsize=7, ncol=2)
     fig.suptitle(f"{title}: stride {r.config.stride_m} m, {r.config.steps} steps, reading '{r.config.reading}'"
                  "\n(grey lines: lift-off dotted, touchdown solid)", fontsize=10)
     fig.tight_layout()
     return fig
+
+
+def _push_arrow(ax, r, push, axis: int) -> None:
+    """A push drawn on one axis' panel: its interval shaded, an arrow at the COM along the force's
+    component on that axis (length in proportion to the component, a fifth of the panel for |F|)."""
+    import numpy as np
+    ax.axvspan(push.t_s, push.t_end_s, color="crimson", alpha=0.12, lw=0)
+    f = (push.fx_n, push.fy_n)[axis]
+    magnitude = float(np.hypot(push.fx_n, push.fy_n))
+    if abs(f) <= 1e-9 * magnitude or len(r.t) == 0:  # no component on this axis (cos 90 deg is 6e-17)
+        return
+    i = min(int(np.searchsorted(r.t, push.t_s)), len(r.t) - 1)
+    y0 = r.com_state[i, axis]
+    lo, hi = ax.get_ylim()
+    dy = 0.2 * (hi - lo) * f / magnitude
+    ax.annotate("", xy=(push.t_s, y0 + dy), xytext=(push.t_s, y0),
+                arrowprops=dict(arrowstyle="->", color="crimson", lw=1.8))
+    ax.text(push.t_s, y0 + dy, f" push {'xy'[axis]} {f:+.0f} N, {push.duration_s:g} s", color="crimson",
+            fontsize=7, va="bottom" if dy >= 0 else "top")
+
+
+def save_frontier(rows, path: Path, title: str = "Push-recovery frontier", no_step_limit_mps=None) -> None:
+    """Polar plot of a push-sweep frontier: per phase, the largest recovered COM velocity change (m/s)
+    against the push direction (deg from +x forward toward +y left), one curve per controller.
+
+    ``rows`` are dicts with ``controller``, ``phase``, ``direction_deg``, ``max_delta_v_mps``;
+    ``no_step_limit_mps`` (optional) is drawn as a dashed circle.
+    """
+    import numpy as np
+    phases = list(dict.fromkeys(r["phase"] for r in rows))
+    controllers = list(dict.fromkeys(r["controller"] for r in rows))
+    colours = {"simreg": "tab:blue", "zmp-preview": "tab:red"}
+    fig, axes = plt.subplots(1, max(1, len(phases)), subplot_kw={"projection": "polar"},
+                             figsize=(4.2 * max(1, len(phases)), 4.6), squeeze=False)
+    top = max([float(r["max_delta_v_mps"]) for r in rows] + [no_step_limit_mps or 0.0, 1e-3])
+    for ax, phase in zip(axes[0], phases):
+        for c in controllers:
+            sel = sorted((r for r in rows if r["phase"] == phase and r["controller"] == c),
+                         key=lambda r: float(r["direction_deg"]))
+            if not sel:
+                continue
+            a = np.radians([float(r["direction_deg"]) for r in sel] + [float(sel[0]["direction_deg"])])
+            v = [float(r["max_delta_v_mps"]) for r in sel] + [float(sel[0]["max_delta_v_mps"])]
+            ax.plot(a, v, "o-", color=colours.get(c), label=c, lw=1.5, ms=4)
+        if no_step_limit_mps:
+            th = np.linspace(0, 2 * np.pi, 100)
+            ax.plot(th, np.full_like(th, no_step_limit_mps), "k--", lw=0.8, label="omega x toe")
+        ax.set_ylim(0, 1.1 * top)
+        ax.set_title(phase, fontsize=10)
+    axes[0][0].legend(loc="lower left", bbox_to_anchor=(-0.25, -0.2), fontsize=8)
+    fig.suptitle(f"{title}\nlargest recovered COM velocity change (m/s) by push direction (0 deg = forward, "
+                 "90 deg = left)", fontsize=10)
+    fig.tight_layout()
+    _save(fig, path)
 
 
 def save_fig10(result, path: Path) -> None:

@@ -198,25 +198,27 @@ def swing_height(theta: float, h: float) -> float:
 
 BOX_RISE = 0.2
 """``box`` swing profile: fraction of theta over which the foot rises to h."""
-BOX_DESCENT = 0.1
+BOX_DESCENT = 0.3
 """``box`` swing profile: last fraction of theta over which it comes down."""
 
 
+def _smoothstep(u: float) -> float:
+    return u * u * (3.0 - 2.0 * u)
+
+
 def box_swing_height(theta: float, h: float) -> float:
-    """Beyond the paper (``swing_profile: box``): rise, hold h, land with zero slope in height.
+    """Beyond the paper (``swing_profile: box``): rise, hold h, come down with zero slope at the ground.
 
     z = h s(u) with the smoothstep s(u) = u^2 (3 - 2 u), u = theta / BOX_RISE,
     over the first BOX_RISE of theta; h up to 1 - BOX_DESCENT; then
-    h (1 - u^2), u = (theta - 1 + BOX_DESCENT) / BOX_DESCENT.  Continuous
-    with a continuous slope at lift-off; at theta = 1 the height is 0 with a
-    finite slope, so a foot that decelerates onto its landing point
-    (theta rate -> 0) touches down with zero vertical speed.
+    h (1 - s(u)), u = (theta - 1 + BOX_DESCENT) / BOX_DESCENT.  Height and
+    slope are continuous, and the slope is zero at lift-off and at
+    touchdown, so a foot decelerating onto its landing point comes down
+    slowly near the ground instead of slamming into it.
     """
     theta = min(max(theta, 0.0), 1.0)
     if theta < BOX_RISE:
-        u = theta / BOX_RISE
-        return h * u * u * (3.0 - 2.0 * u)
+        return h * _smoothstep(theta / BOX_RISE)
     if theta <= 1.0 - BOX_DESCENT:
         return h
-    u = (theta - 1.0 + BOX_DESCENT) / BOX_DESCENT
-    return h * (1.0 - u * u)
+    return h * (1.0 - _smoothstep((theta - 1.0 + BOX_DESCENT) / BOX_DESCENT))

@@ -50,9 +50,21 @@ class WalkResult:
     events: list = field(default_factory=list)
     partial: bool = False
     """True when the run was interrupted (Ctrl-C) before ``duration_s``: the logs end there."""
+    pushes: tuple = ()
+    """The :class:`~simreg_drake.push.Push` es applied during the run (issue 5)."""
+    controller: str = "simreg"
+    """``simreg`` (the paper) or ``zmp-preview`` (the time-slaved baseline)."""
 
     def support_labels(self) -> list[str]:
         return [gs.support_label(g) for g in self.gait_state]
+
+    def extra_trajectory_columns(self) -> tuple:
+        """Columns a model adds after :data:`TRAJECTORY_COLUMNS` in ``trajectory.csv`` (none here)."""
+        return ()
+
+    def extra_trajectory_values(self, i: int) -> list:
+        """The values of :meth:`extra_trajectory_columns` at sample ``i``."""
+        return []
 
     def max_zmp_outside_support(self) -> float:
         """Largest distance (m) of the desired ZMP outside the hull of the grounded soles."""
@@ -86,6 +98,8 @@ class WalkResult:
             "first_touchdown_time": _first(self.events, "touchdown"),
             "sim_time": float(self.sim_time),
             "wall_time": float(self.wall_time),
+            "controller": self.controller,
+            "pushes": [[p.t_s, p.fx_n, p.fy_n, p.duration_s] for p in self.pushes],
         }
 
 
@@ -135,8 +149,16 @@ def integration_step(config: WalkConfig, observer_bandwidth_radps: float = 20.0)
     return config.control_period_s / n
 
 
-def run_walk(config: WalkConfig, duration_s: float, progress=None) -> WalkResult:
+def run_walk(config: WalkConfig, duration_s: float, progress=None, pushes=(),
+             controller: str = "simreg") -> WalkResult:
     """Simulates the pendulum walk for ``duration_s`` seconds and returns its logs.
+
+    ``pushes`` (:class:`~simreg_drake.push.Push` es) push the pendulum's
+    mass; they are listed in ``events`` (event ``push``).  ``controller``:
+    ``simreg`` (the paper, default) or ``zmp-preview``, the time-slaved
+    baseline on the footsteps and step times of the undisturbed simreg walk
+    of the same configuration and duration
+    (:mod:`~simreg_drake.baseline_diagram`).
 
     ``progress(t_sim)`` is called about every 0.1 s of simulated time.  The
     run ends early (``fell``) when a state is not finite or the COM is more
@@ -147,7 +169,41 @@ def run_walk(config: WalkConfig, duration_s: float, progress=None) -> WalkResult
     """
     config.validate()
     _check_duration(duration_s)
-    return simulate_walking(build_walking_diagram(config), duration_s, progress)[0]
+    from .push import validate_pushes
+    pushes = validate_pushes(pushes)
+    if controller == "simreg":
+        walking = build_walking_diagram(config, pushes=pushes)
+    elif controller == "zmp-preview":
+        from .baseline_diagram import build_zmp_preview_diagram
+        from .footstep_schedule import FootstepSchedule
+        nominal = simulate_walking(build_walking_diagram(config), duration_s)[0]
+        schedule = FootstepSchedule.from_events(nominal.events, config)
+        walking = build_zmp_preview_diagram(config, schedule, duration_s, pushes=pushes)
+    else:
+        raise ConfigError(f"controller: must be one of {CONTROLLERS}, got {controller!r}")
+    result = simulate_walking(walking, duration_s, progress)[0]
+    result.controller = controller
+    add_push_events(result, pushes)
+    return result
+
+
+CONTROLLERS = ("simreg", "zmp-preview")
+"""``simreg``: the simulated regulator (the paper); ``zmp-preview``: the time-slaved baseline (issue 5)."""
+
+
+def add_push_events(result: WalkResult, pushes) -> None:
+    """Records ``pushes`` in ``result``: ``result.pushes`` and a ``push`` row in ``result.events`` each
+    (t = start, x/y = the COM there, m; fx/fy = the force, N; duration, s), in time order."""
+    result.pushes = tuple(pushes)
+    rows = []
+    for p in pushes:
+        if len(result.t) == 0 or p.t_s > result.t[-1]:
+            continue  # after the end of the run (or of a fall): never applied
+        i = min(int(np.searchsorted(result.t, p.t_s)), len(result.t) - 1)
+        rows.append({"t": float(p.t_s), "event": "push", "foot": "", "x": float(result.com_state[i, 0]),
+                     "y": float(result.com_state[i, 1]), "fx": float(p.fx_n), "fy": float(p.fy_n),
+                     "duration": float(p.duration_s)})
+    result.events = sorted(result.events + rows, key=lambda e: e["t"])
 
 
 def _check_duration(duration_s):
@@ -156,7 +212,7 @@ def _check_duration(duration_s):
 
 
 def simulate_walking(walking, duration_s: float, progress=None, realtime_rate: float | None = None,
-                     fall_check=None):
+                     fall_check=None, setup=None):
     """Simulates any built walking diagram (pendulum, mighty replay, full body) and collects its logs.
 
     Returns (WalkResult, the simulator's context, every log's data by name as
@@ -164,7 +220,10 @@ def simulate_walking(walking, duration_s: float, progress=None, realtime_rate: f
     of the system named ``walking.com_source`` (default ``plant``);
     ``fall_check(context)``, if given, is called every step too and returns
     a reason (str) once the robot has fallen, else None.  ``realtime_rate``
-    (e.g. 1.0) slows the run down for a live view.
+    (e.g. 1.0) slows the run down for a live view.  ``setup(context)``, if
+    given, is called on the simulator's new (default) context after
+    ``walking.initialize``, e.g. to set a trial's pushes: each call
+    simulates from a fresh context of the same built diagram.
 
     Integration: Drake's RK3 with fixed steps of :func:`integration_step`
     (one step per control tick by default), so the integrator never steps
@@ -176,6 +235,8 @@ def simulate_walking(walking, duration_s: float, progress=None, realtime_rate: f
     simulator = Simulator(diagram)
     context = simulator.get_mutable_context()
     walking.initialize(context)
+    if setup is not None:
+        setup(context)
     observer = walking.system("ip_observer")
     ApplySimulatorConfig(SimulatorConfig(
         integration_scheme="runge_kutta3", use_error_control=False,
@@ -280,12 +341,18 @@ def _atomic_write(path: Path, write) -> None:
         raise
 
 
+EVENT_COLUMNS = ("t", "event", "foot", "x", "y", "fx", "fy", "duration")
+"""``events.csv``: ``liftoff`` / ``touchdown`` rows give the foot and its position (m), fx/fy/duration
+empty; ``push`` rows the COM position at the push's start (m), its force (N) and duration (s), foot empty."""
+
+
 def write_events_csv(result: WalkResult, path: Path) -> None:
     def write(f):
         w = csv.writer(f)
-        w.writerow(["t", "event", "foot", "x", "y"])
+        w.writerow(EVENT_COLUMNS)
         for e in result.events:
-            w.writerow([f"{e['t']:.4f}", e["event"], e["foot"], f"{e['x']:.6f}", f"{e['y']:.6f}"])
+            push = [f"{e[k]:.6f}" for k in ("fx", "fy", "duration")] if e["event"] == "push" else ["", "", ""]
+            w.writerow([f"{e['t']:.4f}", e["event"], e["foot"], f"{e['x']:.6f}", f"{e['y']:.6f}", *push])
     _atomic_write(path, write)
 
 
@@ -306,8 +373,9 @@ def trajectory_rows(result: WalkResult):
 def write_trajectory_csv(result: WalkResult, path: Path) -> None:
     def write(f):
         w = csv.writer(f)
-        w.writerow(TRAJECTORY_COLUMNS)
-        for row in trajectory_rows(result):
+        w.writerow(TRAJECTORY_COLUMNS + tuple(result.extra_trajectory_columns()))
+        for i, row in enumerate(trajectory_rows(result)):
+            row += result.extra_trajectory_values(i)
             w.writerow([r if isinstance(r, str) else f"{r:.6f}" for r in row])
     _atomic_write(path, write)
 

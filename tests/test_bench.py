@@ -52,9 +52,11 @@ def test_controller_tick_cost_measures_every_phase():
 def test_run_bench_prints_the_table():
     """A tiny bench prints every row with median and spread and says what is timed."""
     out = io.StringIO()
-    rows = run_bench(repeats=1, walk_duration_s=0.3, scaling=(0.2, 0.4), tick_iterations=3, out=out)
+    rows = run_bench(repeats=1, walk_duration_s=0.3, scaling=(0.2, 0.4), tick_iterations=3, out=out,
+                     full_body=(0.2, 0.2))
     text = out.getvalue()
     for needle in ("simulator loop alone", "bare Python loop", "ratio Diagram / bare loop", "controller tick",
-                   "walking 0.4 s", "diagram build", "min - max", "EvalUniquePeriodicDiscreteUpdate"):
+                   "walking 0.4 s", "diagram build", "min - max", "EvalUniquePeriodicDiscreteUpdate",
+                   "full body (mighty-dynamic): standing 0.2 s", "plant share", "MultibodyPlant alone"):
         assert needle in text, needle
     assert all(len(r.values) >= 1 for r in rows)

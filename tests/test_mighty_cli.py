@@ -4,6 +4,8 @@ import json
 import subprocess
 import sys
 
+import pytest
+
 
 def _run(*args, cwd):
     return subprocess.run([sys.executable, "-m", "simreg_drake", *args], cwd=cwd, capture_output=True,
@@ -39,3 +41,32 @@ def test_meshcat_needs_the_mighty_model(tmp_path):
     """--meshcat with the pendulum model is refused (there is nothing to draw but markers)."""
     r = _run("walk", "--meshcat", "--out", str(tmp_path / "o"), cwd=tmp_path)
     assert r.returncode == 2 and "--meshcat" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_mighty_dynamic_walk_writes_measured_columns_and_contact_forces(tmp_path):
+    """--model mighty-dynamic writes the measured ZMP / heights columns, the physics figures and contact arrows."""
+    import csv
+    import math
+
+    from simreg_drake.markers import static_html_commands
+    r = _run("walk", "--model", "mighty-dynamic", "--steps", "0", "--duration", "0.3", "--no-figures",
+             "--out", str(tmp_path / "o"), cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    out = tmp_path / "o"
+    with open(out / "trajectory.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert len(rows) == 301
+    for col in ("zmp_meas_x", "zmp_meas_y", "com_z", "pelvis_z"):
+        assert col in rows[0]
+    last = rows[-1]
+    assert abs(float(last["zmp_meas_x"]) - float(last["zmp_des_x"])) < 0.01  # standing on both soles
+    assert float(last["com_z"]) == pytest.approx(0.26, abs=0.005)
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["model"] == "mighty-dynamic" and not summary["fell"]
+    for key in ("zmp_error_rms_m", "zmp_error_max_m", "com_tracking_error_rms_m", "max_torque_fraction",
+                "real_time_factor"):
+        assert math.isfinite(summary[key]), key
+    assert 0.0 < summary["max_torque_fraction"] < 1.0
+    animated = {a["path"] for c in static_html_commands((out / "recording.html").read_text())
+                if c.get("type") == "set_animation" for a in c["animations"]}
+    assert any(p.startswith("/drake/contact_forces/") for p in animated)  # contact force arrows recorded

@@ -151,7 +151,7 @@ def test_write_outputs_files(default_walk, tmp_path):
 
     with open(tmp_path / "events.csv", newline="") as f:
         rows = list(csv.reader(f))
-    assert rows[0] == ["t", "event", "foot", "x", "y"]
+    assert rows[0] == ["t", "event", "foot", "x", "y", "fx", "fy", "duration"]  # push columns empty here
     body = rows[1:]
     assert body
     assert {r[1] for r in body} == {"liftoff", "touchdown"}
