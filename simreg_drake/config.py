@@ -287,24 +287,28 @@ def mighty_dynamic_walk_config() -> WalkConfig:
     * stride 0.07 m: at 0.1 m the COM runs more than 0.116 m ahead of
       the rear foot before it can lift, out of the rear leg's reach;
     * the swing foot follows a speed- and acceleration-bounded trajectory
-      (0.5 m/s, 3 m/s^2: the swinging leg, 22 % of the mass, then shifts
-      the ZMP by about 1 cm, against 7 cm with the paper's filter) that
-      comes to rest on the landing circle, with the ``box`` height profile
-      (1.5 cm), and is drawn along once it trails the COM by 1 cm;
+      (0.6 m/s, 3 m/s^2: the swinging leg, 22 % of the mass, then shifts
+      the ZMP of the whole-body motion by about 1.5 cm, against 7 cm with
+      the paper's filter), with the ``box`` height profile (1.5 cm), and is
+      drawn along once it trails the COM by 1 cm.  It crosses the landing
+      circle of eq. (10) as the paper's foot does: brought to rest on it
+      (``land_on_circle``) the foot lands later every step and the pendulum
+      walk itself speeds up until it falls at its seventh step, where this
+      one walks 20 steps and stops;
     * the servos get inverse-dynamics feed-forward (which keeps the soles'
       centres of pressure within what mighty's feet and ankle motors can
       take) and the IP observer compensates the swinging leg's angular
       momentum.
 
     The paper's gait parameters (r, poles) are kept.  Status (issue 4): it
-    stands, starts and takes three steps, then falls (README, "Full-body
-    dynamics").
+    stands, starts and takes seven steps, each landing within 6 mm of its
+    footprint, then falls (README, "Full-body dynamics").
     """
     base = mighty_walk_config()
     return dataclasses.replace(
         base, steps=20, stride_m=0.07, sole_toe_m=0.04, sole_heel_m=0.035, sole_side_m=0.03,
-        max_foot_lag_m=0.01, swing_height_m=0.015, swing_profile="box", foot_max_speed_mps=0.5,
-        foot_max_accel_mps2=3.0, land_on_circle=True,
+        max_foot_lag_m=0.01, swing_height_m=0.015, swing_profile="box", foot_max_speed_mps=0.6,
+        foot_max_accel_mps2=3.0, land_on_circle=False,
         full_body=dataclasses.replace(base.full_body, feedforward=True, momentum_compensation=True)).validate()
 
 

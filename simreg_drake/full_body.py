@@ -5,11 +5,10 @@ considered"); here mighty's MultibodyPlant, with ground contact and
 PD-servoed joints within their stall torques, is the plant, and the
 controller reads back what the plant measures.
 
-Status (issue 4): standing, starting and the first two steps work
-(tests/test_full_body_groundwork.py, tests/test_full_body.py); with
-:func:`~simreg_drake.config.mighty_dynamic_walk_config` the walk falls
-during its third step (tests/test_full_body.py keeps a strict xfail on
-four steps and a stop; the README, "Full-body dynamics", says why).
+Status (issue 4): standing, and walks of up to six steps with their stop,
+work (tests/test_full_body_groundwork.py, tests/test_full_body.py runs
+four); the 20 steps of :func:`~simreg_drake.config.mighty_dynamic_walk_config`
+fall at the eighth (the README, "Full-body dynamics", says why).
 ``simreg-drake walk --model mighty-dynamic`` runs it.
 
 Loop (every control tick, 1 kHz):

@@ -214,12 +214,12 @@ def test_within_landing_circle():
 
 
 def test_the_dynamic_config_walks_the_pendulum():
-    """The pendulum with mighty_dynamic_walk_config's controller walks and stops (six 0.1 m steps)."""
+    """The pendulum with mighty_dynamic_walk_config's controller walks its 20 steps and stops, no sideward step."""
     from simreg_drake.walk import run_walk
-    r = run_walk(dataclasses.replace(mighty_dynamic_walk_config(), steps=6).validate(), 12.0)
+    r = run_walk(mighty_dynamic_walk_config(), 25.0)
     s = r.summary()
-    assert s["steps"] == 6 and not s["fell"] and s["final_com_speed"] < 0.01
-    assert max(abs(e["y"]) for e in r.events) < 0.05  # no sideward step
+    assert s["steps"] == 20 and not s["fell"] and s["final_com_speed"] < 0.01
+    assert max(abs(e["y"]) for e in r.events) < 0.06  # footprints within 2 cm of the feet's y: no sideward step
 
 
 # ----------------------------------------------------------------------------
@@ -253,23 +253,18 @@ def test_dynamic_config_stands():
     assert 0.0 < s["max_torque_fraction"] < 1.0 and s["real_time_factor"] > 0.0
 
 
-def test_dynamic_walk_first_two_steps():
-    """Two dynamic steps: each lifts off, swings and lands within 5 mm of where the controller landed it."""
-    cfg = mighty_dynamic_walk_config()
-    r = _run(cfg, 1.6)
-    kinds = [e["event"] for e in r.events]
-    assert kinds[:4] == ["liftoff", "touchdown", "liftoff", "touchdown"]
-    assert [e["x"] for e in r.events if e["event"] == "touchdown"] == pytest.approx(
-        [cfg.stride_m, 2 * cfg.stride_m], abs=2e-3)
-    assert max(r.landing_errors_m[:2]) < 0.005
-    assert not r.fell, r.fall_reason
-    assert r.summary()["min_torso_height_fraction"] > 0.95
-
-
-@pytest.mark.xfail(strict=True, reason="issue 4 open: the full-body walk falls during its third or fourth step")
-def test_dynamic_walk_takes_four_steps_without_falling():
-    """The goal of issue 4 in small: four steps of the dynamic configuration and a stop, standing, soles where they were put."""
-    r = _run(dataclasses.replace(mighty_dynamic_walk_config(), steps=4).validate(), 5.0)
+def test_dynamic_walk_starts_walks_four_steps_and_stops():
+    """Full dynamics: start, four steps landing within 5 mm of their footprints, stop, stand; no fall."""
+    cfg = dataclasses.replace(mighty_dynamic_walk_config(), steps=4).validate()
+    r = _run(cfg, 5.0)
     s = r.summary()
-    assert s["steps"] == 4 and not s["fell"]
-    assert s["min_torso_height_fraction"] > 0.7 and s["max_landing_error_m"] < 0.01
+    assert not s["fell"], s["fall_reason"]
+    assert s["steps"] == 4
+    kinds = [e["event"] for e in r.events]
+    assert kinds == ["liftoff", "touchdown"] * 4
+    assert [e["x"] for e in r.events if e["event"] == "touchdown"] == pytest.approx(
+        [cfg.stride_m * (i + 1) for i in range(4)], abs=3e-3)
+    assert max(r.landing_errors_m) < 0.005
+    assert s["min_torso_height_fraction"] > 0.95 and s["min_body_height_m"] > 0.02
+    assert s["final_com_speed"] < 0.02  # came to rest
+    assert np.linalg.norm(np.array(s["final_com"]) - s["final_feet_midpoint"]) < 0.01
