@@ -1,12 +1,15 @@
-"""Soak test of the pendulum walk: long runs and repeated walk / stop / stand cycles in one process.
+"""Soak test of the walk: long runs and repeated walk / stop / stand cycles in one process.
 
     python examples/soak_pendulum.py [--duration 60] [--cycles 8] [--cycle-duration 10] [--tracemalloc]
+    python examples/soak_pendulum.py --model mighty-dynamic [--cycles 8] [--cycle-duration 7.5]
 
 Two parts, both in this process:
 
-1. ``--cycles`` walk / stop / stand runs (6 steps, ``--cycle-duration`` s each),
-   a new Diagram each time;
-2. one long run: 40 steps then standing, ``--duration`` simulated seconds.
+1. ``--cycles`` walk / stop / stand runs (6 steps, ``--cycle-duration`` s each;
+   for ``--model mighty-dynamic``, mighty in full dynamics, 4 steps, the
+   walk it takes without falling, 7.5 s each), a new Diagram each time;
+2. one long run: 40 steps then standing, ``--duration`` simulated seconds
+   (the pendulum only: the full body's 60 s are its cycles).
 
 For every run it checks that no logged signal is NaN or infinite, that the
 standing COM does not drift (largest displacement over the standing part,
@@ -79,11 +82,28 @@ def main():
     p.add_argument("--cycles", type=int, default=8, help="walk / stop / stand cycles (default 8)")
     p.add_argument("--cycle-duration", type=float, default=10.0, help="simulated seconds per cycle (default 10)")
     p.add_argument("--tracemalloc", action="store_true", help="also trace the Python heap (slower)")
+    p.add_argument("--model", choices=("pendulum", "mighty-dynamic"), default="pendulum",
+                   help="the pendulum (default) or mighty in full dynamics")
     args = p.parse_args()
 
-    runs = [(f"cycle {i + 1}, 6 steps", WalkConfig(steps=6).validate(), args.cycle_duration)
-            for i in range(args.cycles)]
-    runs += [("long run, 40 steps", WalkConfig(steps=40).validate(), args.duration)]
+    if args.model == "mighty-dynamic":
+        import dataclasses
+        import warnings
+
+        from simreg_drake.config import mighty_dynamic_walk_config
+        from simreg_drake.full_body import run_mighty_dynamic_walk
+        warnings.simplefilter("ignore")  # the IK's reach warnings; the checks below decide
+        if args.cycle_duration == 10.0:
+            args.cycle_duration = 7.5
+        cfg = dataclasses.replace(mighty_dynamic_walk_config(), steps=4).validate()
+        runs = [(f"cycle {i + 1}, 4 steps", cfg, args.cycle_duration) for i in range(args.cycles)]
+        run = run_mighty_dynamic_walk
+        args.duration = 0.0
+    else:
+        runs = [(f"cycle {i + 1}, 6 steps", WalkConfig(steps=6).validate(), args.cycle_duration)
+                for i in range(args.cycles)]
+        runs += [("long run, 40 steps", WalkConfig(steps=40).validate(), args.duration)]
+        run = run_walk
     if args.tracemalloc:
         tracemalloc.start()
     print(f"{'run':22} {'sim s':>6} {'wall s':>6} {'steps':>5} {'fell':>5} {'finite':>6} {'stand s':>7} "
@@ -94,7 +114,7 @@ def main():
         if args.tracemalloc:
             tracemalloc.reset_peak()
         t0 = time.perf_counter()
-        r = run_walk(cfg, duration)
+        r = run(cfg, duration)
         wall = time.perf_counter() - t0
         c = check_run(r)
         del r
@@ -111,7 +131,8 @@ def main():
     slope = (cycles[-1] - cycles[1]) / (len(cycles) - 2) if len(cycles) > 2 else math.nan
     print(f"\n{sim:.0f} s simulated in {time.perf_counter() - t_total:.1f} s wall; peak RSS {_peak_rss_mb():.0f} MB; "
           f"resident size after cycles 2 - {args.cycles}: {cycles[1]:.1f} -> {cycles[-1]:.1f} MB "
-          f"({slope:+.2f} MB per cycle, i.e. per Diagram built); after the long run {rss[-1]:.1f} MB")
+          f"({slope:+.2f} MB per cycle, i.e. per Diagram built)"
+          + (f"; after the long run {rss[-1]:.1f} MB" if args.duration > 0 else ""))
     print(f"checks (no NaN, no fall, standing drift and offset <= {1e3 * LIMIT_M:g} mm): "
           + ("all passed" if ok else "FAILED"))
     return 0 if ok else 1

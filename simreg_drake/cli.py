@@ -188,9 +188,12 @@ def cmd_walk(args) -> int:
         raise SimregError("--meshcat: only with --model mighty or mighty-dynamic")
     from .push import parse_push
     pushes = tuple(parse_push(text) for text in args.push)
-    if (pushes or args.controller != "simreg") and args.model != "pendulum":
-        option = "--push" if pushes else "--controller"
-        raise SimregError(f"{option}: not available yet for --model {args.model} (only --model pendulum)")
+    if pushes and args.model == "mighty":
+        raise SimregError("--push: not with --model mighty (a kinematic replay); push --model pendulum or "
+                          "mighty-dynamic")
+    if args.controller != "simreg" and args.model != "pendulum":
+        raise SimregError(f"--controller: not available yet for --model {args.model} (only --model pendulum)")
+    args.pushes = pushes
     cfg = _config_from_args(args)
     out = Path(args.out)
     _check_out_dir(out)
@@ -239,8 +242,9 @@ def _run_mighty(cfg, args, progress):
         print(f"Meshcat: {meshcat.web_url()}", file=sys.stderr)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", IkUnreachableWarning)
+        extra = {"pushes": args.pushes} if args.model == "mighty-dynamic" else {}
         result = run_mighty_walk(cfg, args.duration, meshcat=meshcat, progress=progress,
-                                 realtime_rate=1.0 if args.meshcat else None)
+                                 realtime_rate=1.0 if args.meshcat else None, **extra)
     for w in caught:
         if issubclass(w.category, IkUnreachableWarning):
             print(f"simreg-drake: warning: {w.message}", file=sys.stderr)
@@ -286,6 +290,9 @@ def _sweep_setup(args):
         raise SimregError("--jobs: not with --dask (the cluster's workers run the trials)")
     cfg = load_config(args.config) if args.config else spec.default_config()
     controllers = list(dict.fromkeys(args.controller or CONTROLLERS))
+    if spec.name == "mighty-dynamic" and "zmp-preview" in controllers:
+        raise SimregError("--controller: zmp-preview is not wired to --model mighty-dynamic yet; pass "
+                          "--controller simreg")
     out = Path(args.out)
     _check_out_dir(out)
     return spec, cfg.validate(), controllers, out

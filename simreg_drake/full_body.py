@@ -59,8 +59,9 @@ from .diagram import LOGGED_PORTS, WalkingDiagram, add_walking_controller
 from .ik_observer import IkObserver, make_mighty_plant
 from .kernels import project_edges, sole_edges
 from .markers import WalkMarkers, connect_walk_markers
-from .mighty_diagram import IK_LOGGED_PORTS, set_replay_camera, simulate_walking_diagram, validate_mighty_config
-from .walk import WalkResult
+from .mighty_diagram import IK_LOGGED_PORTS, set_replay_camera, validate_mighty_config
+from .push import PushSpatialForce, validate_pushes
+from .walk import WalkResult, add_push_events, simulate_walking
 
 #: Extra ports logged by the full-body diagram: (log name, system name, port name).
 FULL_BODY_LOGGED_PORTS = (
@@ -372,7 +373,8 @@ class FullBodyDiagram(WalkingDiagram):
 
 
 def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = None, *,
-                                 log_period_s: float | None = None, with_loggers: bool = True) -> FullBodyDiagram:
+                                 log_period_s: float | None = None, with_loggers: bool = True,
+                                 pushes=()) -> FullBodyDiagram:
     """The controller of Fig. 8 walking mighty's MultibodyPlant (see the module docstring).
 
     Systems: ``plant`` (MultibodyPlant, discrete ``full_body.time_step_s``),
@@ -383,6 +385,10 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
     forces as arrows) and ``markers``.  Loggers as in the pendulum diagram
     plus the IK's, the measured ZMP, the feet's normal forces, the COM
     position, the plant state and the net actuation (``log_<name>``).
+    ``push_force`` (:class:`~simreg_drake.push.PushSpatialForce`) pushes
+    the torso at its centre of mass through the plant's applied spatial
+    force input: ``pushes`` (:class:`~simreg_drake.push.Push` es, N in the
+    world x/y), changeable per context.
     """
     validate_mighty_config(config)
     fb = config.full_body
@@ -398,6 +404,9 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
     plant.Finalize()
     exclude_sole_boxes_from_contact(scene_graph, plant, sole_bodies)
 
+    torso = plant.GetBodyByName(mighty.TORSO_BODY)
+    push = builder.AddNamedSystem("push_force", PushSpatialForce(torso.index(), torso.default_com(), pushes))
+    builder.Connect(push.spatial_forces_output, plant.get_applied_spatial_force_input_port())
     estimator = builder.AddNamedSystem("com_estimator", ComEstimator(plant, [instance]))
     builder.Connect(plant.get_state_output_port(instance), estimator.plant_state_input)
     feet_bodies = {side: [plant.GetFrameByName(mighty.SOLE_FRAMES[side]).body(),
@@ -413,7 +422,7 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
     offset = feedforward.zmp_offset_output if fb.momentum_compensation else None
     systems = add_walking_controller(builder, config, estimator.com_state_output, None,
                                      observer_zmp_offset_port=offset)
-    systems.update(plant=plant, com_estimator=estimator, contact_zmp=sensor)
+    systems.update(plant=plant, com_estimator=estimator, contact_zmp=sensor, push_force=push)
     ik = builder.AddNamedSystem("ik_observer", IkObserver(config))
     systems["ik_observer"] = ik
     obs, swing, gait = systems["ip_observer"], systems["swing_foot"], systems["gait_transition"]
@@ -549,14 +558,34 @@ class FullBodyWalkResult(WalkResult):
 
 def run_mighty_dynamic_walk(config: WalkConfig, duration_s: float, meshcat: Meshcat | None = None,
                             progress=None, *, record: bool = True,
-                            realtime_rate: float | None = None) -> FullBodyWalkResult:
+                            realtime_rate: float | None = None, pushes=()) -> FullBodyWalkResult:
     """Simulates mighty walking in full dynamics for ``duration_s`` s (see the module docstring).
 
     Fallen when the COM leaves the desired ZMP by 0.3 m, a state is not
     finite, or the torso drops below ``full_body.fall_height_fraction`` of
     its standing height; the run then stops early with ``fell`` true.
+    ``pushes`` push the torso (listed in ``events``, event ``push``).
     """
-    walking = build_mighty_dynamic_diagram(config, meshcat)
+    pushes = validate_pushes(pushes)
+    walking = build_mighty_dynamic_diagram(config, meshcat, pushes=pushes)
+    if meshcat is not None and record:
+        walking.visualizer.StartRecording(set_transforms_while_recording=True)
+    result = simulate_mighty_dynamic(walking, duration_s, progress, realtime_rate)
+    if meshcat is not None and record:
+        walking.visualizer.StopRecording()
+        walking.visualizer.PublishRecording()
+    return result
+
+
+def simulate_mighty_dynamic(walking: FullBodyDiagram, duration_s: float, progress=None,
+                            realtime_rate: float | None = None, setup=None) -> FullBodyWalkResult:
+    """Runs a built full-body diagram (a fresh context each call) into a :class:`FullBodyWalkResult`.
+
+    ``setup(context)`` (e.g. a sweep trial setting its pushes on
+    ``push_force``) runs after the diagram's own initialization; the pushes
+    of the ``push_force`` context are listed in the events.
+    """
+    config = walking.config
     plant = walking.plant
     limit_z = config.full_body.fall_height_fraction * walking.standing_torso_height_m
     plant_ctx = {}
@@ -570,25 +599,31 @@ def run_mighty_dynamic_walk(config: WalkConfig, duration_s: float, meshcat: Mesh
             return reason["text"]
         return None
 
-    if meshcat is not None and record:
-        walking.visualizer.StartRecording(set_transforms_while_recording=True)
-    base, context, data = simulate_walking_diagram(walking, duration_s, progress, realtime_rate, fall_check)
-    if meshcat is not None and record:
-        walking.visualizer.StopRecording()
-        walking.visualizer.PublishRecording()
+    pushes = {"value": ()}
+
+    def setup_and_record(context):
+        if setup is not None:
+            setup(context)
+        push = walking.system("push_force")
+        pushes["value"] = push.pushes(push.GetMyContextFromRoot(context))
+
+    base, context, data = simulate_walking(walking, duration_s, progress, realtime_rate, fall_check,
+                                           setup=setup_and_record)
     limits = np.array([plant.get_joint_actuator(JointActuatorIndex(i)).effort_limit()
                        for i in range(plant.num_actuators())])
     landing = _landing_errors(plant, base, data)
     fields = {f: getattr(base, f) for f in WalkResult.__dataclass_fields__}
     if reason["text"]:
         fields["fell"] = True
-    return FullBodyWalkResult(
+    result = FullBodyWalkResult(
         **fields, measured_zmp=data["measured_zmp"], com_position=data["com_position"],
         torso_z=data["plant_state"][:, 6], torque_fraction=data["net_actuation"] / limits,
         desired_com=data["desired_com_state"][:, 0:2], ik_com_error=data["com_error"][:, 0],
         ik_foot_error=data["foot_error"][:, 0], landing_errors_m=landing,
         standing_torso_height_m=walking.standing_torso_height_m, fall_reason=reason["text"],
         min_body_height_m=_min_body_height(plant, walking.model_instance, data["plant_state"], base.t))
+    add_push_events(result, pushes["value"])
+    return result
 
 
 def _min_body_height(plant, instance, states, t, every_s: float = 0.01) -> float:

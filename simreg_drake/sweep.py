@@ -101,9 +101,33 @@ def _simulate_pendulum(walking, duration_s, setup):
     return simulate_walking(walking, duration_s, setup=setup)[0]
 
 
+def _dynamic_config() -> WalkConfig:
+    """mighty_dynamic_walk_config with four steps: the full-body walk that starts, walks and stops (issue 4)."""
+    from .config import mighty_dynamic_walk_config
+    return dataclasses.replace(mighty_dynamic_walk_config(), steps=4).validate()
+
+
+def _build_mighty_dynamic(controller, config, schedule, horizon_s, plant_config):
+    if controller != "simreg":
+        raise ConfigError("--controller: zmp-preview is not wired to --model mighty-dynamic yet; use "
+                          "--controller simreg")
+    if plant_config is not None:
+        raise ConfigError("--mass-error / --height-error: model errors are not available for --model "
+                          "mighty-dynamic (its plant is mighty's URDF)")
+    from .full_body import build_mighty_dynamic_diagram
+    return build_mighty_dynamic_diagram(config)
+
+
+def _simulate_mighty_dynamic(walking, duration_s, setup):
+    from .full_body import simulate_mighty_dynamic
+    return simulate_mighty_dynamic(walking, duration_s, setup=setup)
+
+
 MODELS: dict[str, ModelSpec] = {
     "pendulum": ModelSpec("pendulum", WalkConfig, _build_pendulum, _simulate_pendulum,
                           lambda c: c.mass_kg, trial_duration_s=8.0, directions=8),
+    "mighty-dynamic": ModelSpec("mighty-dynamic", _dynamic_config, _build_mighty_dynamic, _simulate_mighty_dynamic,
+                                lambda c: c.mass_kg, trial_duration_s=6.0, directions=4),
 }
 """Models the sweeps can run, by ``--model`` name."""
 

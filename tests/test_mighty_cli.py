@@ -44,13 +44,13 @@ def test_meshcat_needs_the_mighty_model(tmp_path):
 
 
 def test_mighty_dynamic_walk_writes_measured_columns_and_contact_forces(tmp_path):
-    """--model mighty-dynamic writes the measured ZMP / heights columns, the physics figures and contact arrows."""
+    """--model mighty-dynamic writes the measured ZMP / heights columns, the physics figures, contact arrows, pushes."""
     import csv
     import math
 
     from simreg_drake.markers import static_html_commands
     r = _run("walk", "--model", "mighty-dynamic", "--steps", "0", "--duration", "0.3", "--no-figures",
-             "--out", str(tmp_path / "o"), cwd=tmp_path)
+             "--push", "0.05,0.5,0,0.05", "--out", str(tmp_path / "o"), cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     out = tmp_path / "o"
     with open(out / "trajectory.csv") as f:
@@ -70,3 +70,4 @@ def test_mighty_dynamic_walk_writes_measured_columns_and_contact_forces(tmp_path
     animated = {a["path"] for c in static_html_commands((out / "recording.html").read_text())
                 if c.get("type") == "set_animation" for a in c["animations"]}
     assert any(p.startswith("/drake/contact_forces/") for p in animated)  # contact force arrows recorded
+    assert ",push,," in (out / "events.csv").read_text() and summary["pushes"] == [[0.05, 0.5, 0.0, 0.05]]

@@ -178,7 +178,7 @@ def _cli(args, cwd):
 
 def test_cli_walk_with_push_writes_push_row_and_arrow(tmp_path):
     """`walk --push` runs, writes the push in events.csv and draws the figures; a bad --push exits 2
-    with the field named and no traceback; --push on another model exits 2 'not available yet'."""
+    with the field named and no traceback; --push on the kinematic replay exits 2."""
     ok = _cli(["walk", "--duration", "1.2", "--push", "0.8,-15,0,0.1", "--out", "o"], tmp_path)
     assert ok.returncode == 0, ok.stderr
     assert ",push," in (tmp_path / "o" / "events.csv").read_text()
@@ -186,5 +186,5 @@ def test_cli_walk_with_push_writes_push_row_and_arrow(tmp_path):
     bad = _cli(["walk", "--push", "1,2,3,-1", "--out", "b"], tmp_path)
     assert bad.returncode == 2 and "--push DURATION" in bad.stderr and "Traceback" not in bad.stderr
     other = _cli(["walk", "--model", "mighty", "--push", "1,2,3,0.1", "--out", "m"], tmp_path)
-    assert other.returncode == 2 and "not available yet for --model mighty" in other.stderr
+    assert other.returncode == 2 and "--push: not with --model mighty" in other.stderr
     assert not (tmp_path / "b").exists() and not (tmp_path / "m").exists()

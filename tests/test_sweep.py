@@ -42,8 +42,8 @@ def test_wilson_interval_known_values():
 
 def test_trial_spec_validation_names_the_field():
     """A bad model, controller, scale or push in a TrialSpec raises ConfigError naming it."""
-    with pytest.raises(ConfigError, match="--model: 'mighty-dynamic' is not available"):
-        TrialSpec("mighty-dynamic", "simreg", CFG).validate()
+    with pytest.raises(ConfigError, match="--model: 'mighty' is not available"):
+        TrialSpec("mighty", "simreg", CFG).validate()
     with pytest.raises(ConfigError, match="--controller"):
         TrialSpec("pendulum", "lqr", CFG).validate()
     with pytest.raises(ConfigError, match="mass_scale"):
@@ -163,7 +163,8 @@ def test_cli_monte_carlo_and_sweep_errors(tmp_path):
     summary = json.loads((tmp_path / "mc" / "summary.json").read_text())
     assert set(summary["controllers"]) == {"simreg", "zmp-preview"}
     assert summary["controllers"]["simreg"]["trials"] == 2
-    for args, words in ((["push-sweep", "--model", "mighty-dynamic"], "--model"),
+    for args, words in ((["push-sweep", "--model", "mighty"], "--model"),
+                        (["push-sweep", "--model", "mighty-dynamic", "--controller", "zmp-preview"], "--controller"),
                         (["push-sweep", "--jobs", "0"], "--jobs"),
                         (["push-sweep", "--phases", "mid,late,swing"], "--phases"),
                         (["push-sweep", "--tolerance", "0"], "--tolerance"),
