@@ -290,9 +290,6 @@ def _sweep_setup(args):
         raise SimregError("--jobs: not with --dask (the cluster's workers run the trials)")
     cfg = load_config(args.config) if args.config else spec.default_config()
     controllers = list(dict.fromkeys(args.controller or CONTROLLERS))
-    if spec.name == "mighty-dynamic" and "zmp-preview" in controllers:
-        raise SimregError("--controller: zmp-preview is not wired to --model mighty-dynamic yet; pass "
-                          "--controller simreg")
     out = Path(args.out)
     _check_out_dir(out)
     return spec, cfg.validate(), controllers, out

@@ -55,7 +55,9 @@ from . import mighty
 from .com_estimator import ComEstimator
 from .config import WalkConfig
 from .contact_zmp import ContactZmpSensor
+from .baseline_diagram import ZMP_PREVIEW_LOGGED_PORTS, controller_outputs
 from .diagram import LOGGED_PORTS, WalkingDiagram, add_walking_controller
+from .errors import ConfigError
 from .ik_observer import IkObserver, make_mighty_plant
 from .kernels import project_edges, sole_edges
 from .markers import WalkMarkers, connect_walk_markers
@@ -359,12 +361,14 @@ class FullBodyDiagram(WalkingDiagram):
     meshcat: object = None
     visualizer: object = None
     com_source: str = "com_estimator"
+    controller: str = "simreg"
     initial_positions: np.ndarray = field(default_factory=lambda: np.zeros(0))
     standing_torso_height_m: float = 0.0
 
     def initialize(self, context) -> None:
         """Feet filters at rest, the plant standing in the IK's initial pose, servo targets on it."""
-        super().initialize(context)
+        if self.controller == "simreg":  # the baseline's scheduled feet start at rest by default
+            super().initialize(context)
         q0 = self.initial_positions
         self.plant.SetPositions(self.plant.GetMyMutableContextFromRoot(context), q0)
         interp = self.system("joint_state_targets")
@@ -374,7 +378,8 @@ class FullBodyDiagram(WalkingDiagram):
 
 def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = None, *,
                                  log_period_s: float | None = None, with_loggers: bool = True,
-                                 pushes=()) -> FullBodyDiagram:
+                                 pushes=(), controller: str = "simreg", schedule=None,
+                                 horizon_s: float | None = None) -> FullBodyDiagram:
     """The controller of Fig. 8 walking mighty's MultibodyPlant (see the module docstring).
 
     Systems: ``plant`` (MultibodyPlant, discrete ``full_body.time_step_s``),
@@ -385,6 +390,11 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
     forces as arrows) and ``markers``.  Loggers as in the pendulum diagram
     plus the IK's, the measured ZMP, the feet's normal forces, the COM
     position, the plant state and the net actuation (``log_<name>``).
+    ``controller`` ``zmp-preview`` replaces the simulated regulator's blocks
+    by the time-slaved baseline of
+    :func:`~simreg_drake.baseline_diagram.add_zmp_preview_controller` on
+    ``schedule`` (planned over ``horizon_s`` s), wired to the same IK,
+    feed-forward and servos (no markers).
     ``push_force`` (:class:`~simreg_drake.push.PushSpatialForce`) pushes
     the torso at its centre of mass through the plant's applied spatial
     force input: ``pushes`` (:class:`~simreg_drake.push.Push` es, N in the
@@ -420,22 +430,31 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
         feedforward = builder.AddNamedSystem("feedforward", InverseDynamicsFeedForward(
             config, cop_margin_m=fb.feedforward_cop_margin_m))
     offset = feedforward.zmp_offset_output if fb.momentum_compensation else None
-    systems = add_walking_controller(builder, config, estimator.com_state_output, None,
-                                     observer_zmp_offset_port=offset)
+    if controller == "simreg":
+        systems = add_walking_controller(builder, config, estimator.com_state_output, None,
+                                         observer_zmp_offset_port=offset)
+    elif controller == "zmp-preview":
+        from .baseline_diagram import add_zmp_preview_controller
+        if schedule is None or horizon_s is None:
+            raise ConfigError("controller zmp-preview: needs a footstep schedule and its horizon_s")
+        systems = add_zmp_preview_controller(builder, config, schedule, horizon_s, estimator.com_state_output,
+                                             None, observer_zmp_offset_port=offset)
+    else:
+        raise ConfigError(f"controller: must be simreg or zmp-preview, got {controller!r}")
+    roles = controller_outputs(systems)
     systems.update(plant=plant, com_estimator=estimator, contact_zmp=sensor, push_force=push)
     ik = builder.AddNamedSystem("ik_observer", IkObserver(config))
     systems["ik_observer"] = ik
-    obs, swing, gait = systems["ip_observer"], systems["swing_foot"], systems["gait_transition"]
-    builder.Connect(obs.desired_com_output, ik.desired_com_input)
-    feet_port = swing.foot_positions_output
+    builder.Connect(roles["desired_com"], ik.desired_com_input)
+    feet_port = roles["foot_positions"]
     builder.Connect(feet_port, ik.foot_positions_input)
-    builder.Connect(gait.support_output, ik.support_input)
+    builder.Connect(roles["support"], ik.support_input)
     if feedforward is not None:
         systems["feedforward"] = feedforward
         builder.Connect(ik.mighty_positions_output, feedforward.mighty_positions_input)
-        builder.Connect(obs.desired_com_output, feedforward.desired_com_input)
+        builder.Connect(roles["desired_com"], feedforward.desired_com_input)
         builder.Connect(feet_port, feedforward.foot_positions_input)
-        builder.Connect(gait.support_output, feedforward.support_input)
+        builder.Connect(roles["support"], feedforward.support_input)
         builder.Connect(systems["zmp_saturator"].desired_zmp_output, feedforward.desired_zmp_input)
         ik_error = builder.AddNamedSystem("ik_error", Multiplexer([1, 1]))
         builder.Connect(ik.com_error_output, ik_error.get_input_port(0))
@@ -464,15 +483,17 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
         contact_vis = ContactVisualizer.AddToBuilder(builder, plant, meshcat, ContactVisualizerParams(
             newtons_per_meter=200.0, radius=0.002))
         contact_vis.set_name("contact_visualizer")
-        markers = builder.AddNamedSystem("markers", WalkMarkers(meshcat, config))
-        connect_walk_markers(builder, markers, systems)
+        if controller == "simreg":
+            markers = builder.AddNamedSystem("markers", WalkMarkers(meshcat, config))
+            connect_walk_markers(builder, markers, systems)
         set_replay_camera(meshcat, config)
 
     period = config.control_period_s if log_period_s is None else log_period_s
     loggers = {}
     # The measured COM state comes from the estimator here, not from a pendulum.
     ports = [(n, systems["com_estimator" if s == "plant" else s], p)
-             for n, s, p in LOGGED_PORTS + IK_LOGGED_PORTS + FULL_BODY_LOGGED_PORTS]
+             for n, s, p in (LOGGED_PORTS if controller == "simreg" else ZMP_PREVIEW_LOGGED_PORTS)
+             + IK_LOGGED_PORTS + FULL_BODY_LOGGED_PORTS]
     ports.append(("plant_state", plant, plant.get_state_output_port(instance)))
     ports.append(("net_actuation", plant, plant.get_net_actuation_output_port(instance)))
     for log_name, sys, port in (ports if with_loggers else ()):
@@ -487,7 +508,7 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
     return FullBodyDiagram(diagram=diagram, config=config, loggers=loggers, plant=plant,
                            scene_graph=scene_graph, model_instance=instance, meshcat=meshcat,
                            visualizer=visualizer, initial_positions=q0,
-                           standing_torso_height_m=float(q0[6]))
+                           standing_torso_height_m=float(q0[6]), controller=controller)
 
 
 @dataclass

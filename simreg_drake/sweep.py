@@ -108,14 +108,11 @@ def _dynamic_config() -> WalkConfig:
 
 
 def _build_mighty_dynamic(controller, config, schedule, horizon_s, plant_config):
-    if controller != "simreg":
-        raise ConfigError("--controller: zmp-preview is not wired to --model mighty-dynamic yet; use "
-                          "--controller simreg")
     if plant_config is not None:
         raise ConfigError("--mass-error / --height-error: model errors are not available for --model "
                           "mighty-dynamic (its plant is mighty's URDF)")
     from .full_body import build_mighty_dynamic_diagram
-    return build_mighty_dynamic_diagram(config)
+    return build_mighty_dynamic_diagram(config, controller=controller, schedule=schedule, horizon_s=horizon_s)
 
 
 def _simulate_mighty_dynamic(walking, duration_s, setup):

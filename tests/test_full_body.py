@@ -268,3 +268,22 @@ def test_dynamic_walk_starts_walks_four_steps_and_stops():
     assert s["min_torso_height_fraction"] > 0.95 and s["min_body_height_m"] > 0.02
     assert s["final_com_speed"] < 0.02  # came to rest
     assert np.linalg.norm(np.array(s["final_com"]) - s["final_feet_midpoint"]) < 0.01
+
+
+def test_zmp_preview_baseline_drives_the_full_body_on_the_simreg_schedule():
+    """The time-slaved baseline on the full body: its first lift-off is the schedule's, no fall in 1.2 s."""
+    from simreg_drake.footstep_schedule import FootstepSchedule
+    from simreg_drake.full_body import build_mighty_dynamic_diagram, simulate_mighty_dynamic
+    cfg = dataclasses.replace(mighty_dynamic_walk_config(), steps=4).validate()
+    events = [{"t": 0.224, "event": "liftoff", "foot": "right", "x": 0.0, "y": -cfg.foot_y_m},
+              {"t": 0.798, "event": "touchdown", "foot": "right", "x": cfg.stride_m, "y": -cfg.foot_y_m}]
+    schedule = FootstepSchedule.from_events(events, cfg)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        walking = build_mighty_dynamic_diagram(cfg, controller="zmp-preview", schedule=schedule, horizon_s=3.0)
+        r = simulate_mighty_dynamic(walking, 1.2)
+    assert not r.fell, r.fall_reason
+    kinds = [(e["event"], e["foot"], round(e["t"], 3)) for e in r.events]
+    assert kinds[0][:2] == ("liftoff", "right") and abs(kinds[0][2] - 0.224) <= 2e-3
+    assert kinds[1][:2] == ("touchdown", "right") and abs(kinds[1][2] - 0.798) <= 2e-3
+    assert max(r.landing_errors_m) < 0.01

@@ -164,7 +164,6 @@ def test_cli_monte_carlo_and_sweep_errors(tmp_path):
     assert set(summary["controllers"]) == {"simreg", "zmp-preview"}
     assert summary["controllers"]["simreg"]["trials"] == 2
     for args, words in ((["push-sweep", "--model", "mighty"], "--model"),
-                        (["push-sweep", "--model", "mighty-dynamic", "--controller", "zmp-preview"], "--controller"),
                         (["push-sweep", "--jobs", "0"], "--jobs"),
                         (["push-sweep", "--phases", "mid,late,swing"], "--phases"),
                         (["push-sweep", "--tolerance", "0"], "--tolerance"),
