@@ -12,10 +12,9 @@ wire an IK to them.
 from dataclasses import dataclass
 
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import Adder
 
 from .config import WalkConfig
-from .diagram import WalkingDiagram, add_port_loggers
+from .diagram import WalkingDiagram, add_port_loggers, connect_desired_zmp
 from .footstep_schedule import FootstepSchedule, ScheduledGait
 from .ip_observer import IpObserver
 from .pendulum_plant import InvertedPendulumPlant
@@ -62,15 +61,7 @@ def add_zmp_preview_controller(builder: DiagramBuilder, config: WalkConfig, sche
     builder.Connect(com_state_port, obs.com_state_input)
     builder.Connect(preview.zmp_command_output, sat.simulated_zmp_input)
     builder.Connect(gait.support_output, sat.support_input)
-    if observer_zmp_offset_port is None:
-        builder.Connect(sat.desired_zmp_output, obs.desired_zmp_input)
-    else:
-        s["observer_zmp"] = builder.AddNamedSystem("observer_zmp", Adder(2, 2))
-        builder.Connect(sat.desired_zmp_output, s["observer_zmp"].get_input_port(0))
-        builder.Connect(observer_zmp_offset_port, s["observer_zmp"].get_input_port(1))
-        builder.Connect(s["observer_zmp"].get_output_port(), obs.desired_zmp_input)
-    if zmp_input_port is not None:
-        builder.Connect(sat.desired_zmp_output, zmp_input_port)
+    connect_desired_zmp(builder, s, sat, obs, zmp_input_port, observer_zmp_offset_port)
     return s
 
 

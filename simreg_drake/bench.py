@@ -375,25 +375,14 @@ def plant_alone(config: WalkConfig, duration_s: float) -> float:
     """
     import warnings
 
-    from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
-    from pydrake.multibody.tree import JointActuatorIndex, PdControllerGains
+    from pydrake.multibody.tree import JointActuatorIndex
     from pydrake.systems.analysis import Simulator
     from pydrake.systems.framework import DiagramBuilder
 
-    from . import mighty
-    from .full_body import add_ground_and_sole_contacts, exclude_sole_boxes_from_contact
+    from .full_body import add_mighty_dynamic_plant
     from .ik_observer import IkObserver
-    fb = config.full_body
     builder = DiagramBuilder()
-    plant, scene_graph = AddMultibodyPlant(MultibodyPlantConfig(
-        time_step=fb.time_step_s, discrete_contact_approximation="sap", contact_model="point"), builder)
-    instance = mighty.add_mighty(plant)
-    soles = add_ground_and_sole_contacts(plant, config)
-    for i in range(plant.num_actuators()):
-        plant.get_mutable_joint_actuator(JointActuatorIndex(i)).set_controller_gains(
-            PdControllerGains(p=fb.kp_nm_per_rad, d=fb.kd_nms_per_rad))
-    plant.Finalize()
-    exclude_sole_boxes_from_contact(scene_graph, plant, soles)
+    plant, _, instance = add_mighty_dynamic_plant(builder, config)
     diagram = builder.Build()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")

@@ -228,23 +228,25 @@ def cmd_walk(args) -> int:
 
 
 def _run_mighty(cfg, args, progress):
-    """The mighty replay, with a Meshcat for the recording (served live with --meshcat)."""
+    """The mighty replay or full-body run, with a Meshcat for the recording (served live with --meshcat)."""
+    import functools
     import warnings
 
     from pydrake.geometry import Meshcat
 
     from .ik_observer import IkUnreachableWarning
-    from .mighty_diagram import run_mighty_walk
     if args.model == "mighty-dynamic":
-        from .full_body import run_mighty_dynamic_walk as run_mighty_walk
+        from .full_body import run_mighty_dynamic_walk
+        run = functools.partial(run_mighty_dynamic_walk, pushes=args.pushes)
+    else:
+        from .mighty_diagram import run_mighty_walk as run
     meshcat = Meshcat()
     if args.meshcat:
         print(f"Meshcat: {meshcat.web_url()}", file=sys.stderr)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", IkUnreachableWarning)
-        extra = {"pushes": args.pushes} if args.model == "mighty-dynamic" else {}
-        result = run_mighty_walk(cfg, args.duration, meshcat=meshcat, progress=progress,
-                                 realtime_rate=1.0 if args.meshcat else None, **extra)
+        result = run(cfg, args.duration, meshcat=meshcat, progress=progress,
+                     realtime_rate=1.0 if args.meshcat else None)
     for w in caught:
         if issubclass(w.category, IkUnreachableWarning):
             print(f"simreg-drake: warning: {w.message}", file=sys.stderr)

@@ -1,7 +1,8 @@
 """Measured COM state of a MultibodyPlant, for the controller's feedback."""
 
 import numpy as np
-from pydrake.systems.framework import LeafSystem
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import LeafSystem, ValueProducer
 
 
 class ComEstimator(LeafSystem):
@@ -29,22 +30,26 @@ class ComEstimator(LeafSystem):
         self._scratch = plant.CreateDefaultContext()
         n = plant.num_multibody_states()
         self.plant_state_input = self.DeclareVectorInputPort("plant_state", n)
-        ticket = {self.plant_state_input.ticket()}
+        # Both outputs are read every tick: one pass over the kinematics, [p (3), v (3)].
+        self.com_cache = self.DeclareCacheEntry(
+            "com", ValueProducer(allocate=lambda: AbstractValue.Make(np.zeros(6)), calc=self._calc_com),
+            prerequisites_of_calc={self.plant_state_input.ticket()})
+        ticket = {self.com_cache.ticket()}
         self.com_state_output = self.DeclareVectorOutputPort("com_state", 4, self._calc_com_state,
                                                              prerequisites_of_calc=ticket)
         self.com_position_output = self.DeclareVectorOutputPort("com_position", 3, self._calc_com_position,
                                                                 prerequisites_of_calc=ticket)
 
-    def _load(self, context):
-        self._plant.SetPositionsAndVelocities(self._scratch, self.plant_state_input.Eval(context))
-        return self._scratch
-
-    def _calc_com_state(self, context, output):
-        ctx = self._load(context)
+    def _calc_com(self, context, value):
+        ctx = self._scratch
+        self._plant.SetPositionsAndVelocities(ctx, self.plant_state_input.Eval(context))
         p = self._plant.CalcCenterOfMassPositionInWorld(ctx, self._instances)
         v = self._plant.CalcCenterOfMassTranslationalVelocityInWorld(ctx, self._instances)
-        output.SetFromVector(np.array([p[0], p[1], v[0], v[1]]))
+        value.set_value(np.concatenate([p, v]))
+
+    def _calc_com_state(self, context, output):
+        c = self.com_cache.Eval(context)
+        output.SetFromVector([c[0], c[1], c[3], c[4]])
 
     def _calc_com_position(self, context, output):
-        ctx = self._load(context)
-        output.SetFromVector(self._plant.CalcCenterOfMassPositionInWorld(ctx, self._instances))
+        output.SetFromVector(self.com_cache.Eval(context)[0:3])

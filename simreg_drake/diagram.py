@@ -97,15 +97,7 @@ def add_walking_controller(builder: DiagramBuilder, config: WalkConfig, com_stat
     builder.Connect(reg.simulated_zmp_output, plan.simulated_zmp_input)
     for port in (reg.desired_zmp_input, gait.desired_zmp_input, plan.desired_zmp_input):
         builder.Connect(sat.desired_zmp_output, port)
-    if observer_zmp_offset_port is None:
-        builder.Connect(sat.desired_zmp_output, obs.desired_zmp_input)
-    else:
-        s["observer_zmp"] = builder.AddNamedSystem("observer_zmp", Adder(2, 2))
-        builder.Connect(sat.desired_zmp_output, s["observer_zmp"].get_input_port(0))
-        builder.Connect(observer_zmp_offset_port, s["observer_zmp"].get_input_port(1))
-        builder.Connect(s["observer_zmp"].get_output_port(), obs.desired_zmp_input)
-    if zmp_input_port is not None:
-        builder.Connect(sat.desired_zmp_output, zmp_input_port)
+    connect_desired_zmp(builder, s, sat, obs, zmp_input_port, observer_zmp_offset_port)
     builder.Connect(gait.gait_state_output, plan.gait_state_input)
     builder.Connect(gait.gait_state_output, swing.gait_state_input)
     builder.Connect(plan.foot_targets_output, hold.get_input_port())
@@ -114,6 +106,25 @@ def add_walking_controller(builder: DiagramBuilder, config: WalkConfig, com_stat
                  swing.filtered_foot_positions_input):
         builder.Connect(filt.filtered_foot_positions_output, port)
     return s
+
+
+def connect_desired_zmp(builder: DiagramBuilder, systems: dict, saturator, observer, zmp_input_port,
+                        observer_zmp_offset_port=None) -> None:
+    """The saturator's desired ZMP into the IP observer and the plant's ZMP input (if not None).
+
+    With ``observer_zmp_offset_port`` the observer sees desired ZMP + offset
+    through a Drake ``Adder`` added to ``systems`` as ``observer_zmp``.
+    Shared by both controllers.
+    """
+    if observer_zmp_offset_port is None:
+        builder.Connect(saturator.desired_zmp_output, observer.desired_zmp_input)
+    else:
+        add = systems["observer_zmp"] = builder.AddNamedSystem("observer_zmp", Adder(2, 2))
+        builder.Connect(saturator.desired_zmp_output, add.get_input_port(0))
+        builder.Connect(observer_zmp_offset_port, add.get_input_port(1))
+        builder.Connect(add.get_output_port(), observer.desired_zmp_input)
+    if zmp_input_port is not None:
+        builder.Connect(saturator.desired_zmp_output, zmp_input_port)
 
 
 def add_port_loggers(builder: DiagramBuilder, systems: dict, ports, period_s: float) -> dict:

@@ -110,6 +110,27 @@ def exclude_sole_boxes_from_contact(scene_graph, plant, sole_bodies) -> None:
         CollisionFilterDeclaration().ExcludeBetween(GeometrySet(boxes), GeometrySet(ground)))
 
 
+def add_mighty_dynamic_plant(builder: DiagramBuilder, config: WalkConfig):
+    """mighty's finalized discrete MultibodyPlant of the full-body model: (plant, scene_graph, instance).
+
+    ``full_body.time_step_s``, SAP, point contact on the sole corner spheres
+    (:func:`add_ground_and_sole_contacts`), PD-controlled actuators
+    (``full_body.kp_nm_per_rad`` / ``kd_nms_per_rad``).
+    """
+    fb = config.full_body
+    plant, scene_graph = AddMultibodyPlant(
+        MultibodyPlantConfig(time_step=fb.time_step_s, discrete_contact_approximation="sap",
+                             contact_model="point"), builder)
+    instance = mighty.add_mighty(plant)
+    sole_bodies = add_ground_and_sole_contacts(plant, config)
+    for i in range(plant.num_actuators()):
+        plant.get_mutable_joint_actuator(JointActuatorIndex(i)).set_controller_gains(
+            PdControllerGains(p=fb.kp_nm_per_rad, d=fb.kd_nms_per_rad))
+    plant.Finalize()
+    exclude_sole_boxes_from_contact(scene_graph, plant, sole_bodies)
+    return plant, scene_graph, instance
+
+
 def _cross(a, b):
     """a x b for 3-vectors (numpy's cross costs more than the arithmetic)."""
     return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
@@ -403,16 +424,7 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
     validate_mighty_config(config)
     fb = config.full_body
     builder = DiagramBuilder()
-    plant, scene_graph = AddMultibodyPlant(
-        MultibodyPlantConfig(time_step=fb.time_step_s, discrete_contact_approximation="sap",
-                             contact_model="point"), builder)
-    instance = mighty.add_mighty(plant)
-    sole_bodies = add_ground_and_sole_contacts(plant, config)
-    for i in range(plant.num_actuators()):
-        plant.get_mutable_joint_actuator(JointActuatorIndex(i)).set_controller_gains(
-            PdControllerGains(p=fb.kp_nm_per_rad, d=fb.kd_nms_per_rad))
-    plant.Finalize()
-    exclude_sole_boxes_from_contact(scene_graph, plant, sole_bodies)
+    plant, scene_graph, instance = add_mighty_dynamic_plant(builder, config)
 
     torso = plant.GetBodyByName(mighty.TORSO_BODY)
     push = builder.AddNamedSystem("push_force", PushSpatialForce(torso.index(), torso.default_com(), pushes))
@@ -620,16 +632,9 @@ def simulate_mighty_dynamic(walking: FullBodyDiagram, duration_s: float, progres
             return reason["text"]
         return None
 
-    pushes = {"value": ()}
-
-    def setup_and_record(context):
-        if setup is not None:
-            setup(context)
-        push = walking.system("push_force")
-        pushes["value"] = push.pushes(push.GetMyContextFromRoot(context))
-
     base, context, data = simulate_walking(walking, duration_s, progress, realtime_rate, fall_check,
-                                           setup=setup_and_record)
+                                           setup=setup)
+    push = walking.system("push_force")
     limits = np.array([plant.get_joint_actuator(JointActuatorIndex(i)).effort_limit()
                        for i in range(plant.num_actuators())])
     landing = _landing_errors(plant, base, data)
@@ -643,7 +648,7 @@ def simulate_mighty_dynamic(walking: FullBodyDiagram, duration_s: float, progres
         ik_foot_error=data["foot_error"][:, 0], landing_errors_m=landing,
         standing_torso_height_m=walking.standing_torso_height_m, fall_reason=reason["text"],
         min_body_height_m=_min_body_height(plant, walking.model_instance, data["plant_state"], base.t))
-    add_push_events(result, pushes["value"])
+    add_push_events(result, push.pushes(push.GetMyContextFromRoot(context)))
     return result
 
 
