@@ -285,6 +285,8 @@ def run_trial(spec: TrialSpec) -> TrialOutcome:
         def setup(context):
             push_system.set_pushes(push_system.GetMyMutableContextFromRoot(context), spec.pushes)
         result = model_spec(spec.model).simulate(walking, duration, setup)
+        if result.partial:  # Ctrl-C stopped the run: that is the user's, not an outcome of the trial
+            raise KeyboardInterrupt
     except SimregError:
         raise
     except Exception as e:  # noqa: BLE001 -- reported in the outcome, see the docstring

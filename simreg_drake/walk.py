@@ -4,8 +4,10 @@ import csv
 import json
 import math
 import os
+import signal
 import sys
 import tempfile
+import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -211,6 +213,36 @@ def _check_duration(duration_s):
         raise ConfigError(f"duration: must be > 0 s, got {duration_s}")
 
 
+class _SigintFlag:
+    """Within ``with``: Ctrl-C (SIGINT) sets ``raised`` instead of raising KeyboardInterrupt.
+
+    A KeyboardInterrupt raised at an arbitrary point can land inside a
+    pybind11 argument conversion of a system's calc, where it surfaces as a
+    TypeError instead; so the simulation loop stops itself at the next
+    monitor call.  Only in the main thread and over Python's default
+    handler (anything else is left alone, and KeyboardInterrupt still works).
+    """
+
+    def __init__(self):
+        self.raised = False
+        self._previous = None
+
+    def _handle(self, signum, frame):
+        self.raised = True
+
+    def __enter__(self):
+        if (threading.current_thread() is threading.main_thread()
+                and signal.getsignal(signal.SIGINT) is signal.default_int_handler):
+            self._previous = signal.signal(signal.SIGINT, self._handle)
+        return self
+
+    def __exit__(self, *exc):
+        if self._previous is not None:
+            signal.signal(signal.SIGINT, self._previous)
+            self._previous = None
+        return False
+
+
 def simulate_walking(walking, duration_s: float, progress=None, realtime_rate: float | None = None,
                      fall_check=None, setup=None):
     """Simulates any built walking diagram (pendulum, mighty replay, full body) and collects its logs.
@@ -250,8 +282,11 @@ def simulate_walking(walking, duration_s: float, progress=None, realtime_rate: f
     com_port, zmp_port = com_system.com_state_output, saturator.desired_zmp_output
     fell = {"value": False, "reason": ""}
     succeeded = EventStatus.Succeeded()
+    stop = _SigintFlag()
 
     def monitor(ctx):
+        if stop.raised:
+            return EventStatus.ReachedTermination(diagram, "interrupted")
         x, y, vx, vy = com_port.Eval(com_context).tolist()
         zx, zy = zmp_port.Eval(sat_context).tolist()
         # Written so that a NaN anywhere counts as a fall.
@@ -271,14 +306,16 @@ def simulate_walking(walking, duration_s: float, progress=None, realtime_rate: f
     chunk = 0.1
     interrupted = False
     try:
-        i = 0
-        while context.get_time() < duration_s - 1e-12 and not fell["value"]:
-            i += 1
-            status = simulator.AdvanceTo(min(duration_s, i * chunk))
-            if progress is not None:
-                progress(context.get_time())
-            if status.reason() == status.ReturnReason.kReachedTerminationCondition:
-                break
+        with stop:
+            i = 0
+            while context.get_time() < duration_s - 1e-12 and not fell["value"] and not stop.raised:
+                i += 1
+                status = simulator.AdvanceTo(min(duration_s, i * chunk))
+                if progress is not None:
+                    progress(context.get_time())
+                if status.reason() == status.ReturnReason.kReachedTerminationCondition:
+                    break
+        interrupted = stop.raised
     except KeyboardInterrupt:
         interrupted = True
     finally:
