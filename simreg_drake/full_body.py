@@ -60,7 +60,7 @@ from .diagram import LOGGED_PORTS, WalkingDiagram, add_walking_controller
 from .errors import ConfigError
 from .ik_observer import IkObserver, make_mighty_plant
 from .kernels import project_edges, sole_edges
-from .markers import WalkMarkers, connect_walk_markers
+from .markers import PushArrow, WalkMarkers, connect_walk_markers
 from .mighty_diagram import IK_LOGGED_PORTS, set_replay_camera, validate_mighty_config
 from .push import PushSpatialForce, validate_pushes
 from .walk import WalkResult, add_push_events, simulate_walking
@@ -408,7 +408,8 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
     blocks of :func:`~simreg_drake.diagram.add_walking_controller`,
     ``ik_observer``, ``joint_targets``, ``joint_state_targets``; with a
     Meshcat also ``meshcat_visualizer``, ``contact_visualizer`` (contact
-    forces as arrows) and ``markers``.  Loggers as in the pendulum diagram
+    forces as arrows), ``markers`` and ``push_arrow`` (the push force, an
+    arrow at the pushed point).  Loggers as in the pendulum diagram
     plus the IK's, the measured ZMP, the feet's normal forces, the COM
     position, the plant state and the net actuation (``log_<name>``).
     ``controller`` ``zmp-preview`` replaces the simulated regulator's blocks
@@ -498,6 +499,9 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
         if controller == "simreg":
             markers = builder.AddNamedSystem("markers", WalkMarkers(meshcat, config))
             connect_walk_markers(builder, markers, systems)
+        arrow = builder.AddNamedSystem("push_arrow", PushArrow(meshcat, torso.index(), torso.default_com()))
+        builder.Connect(push.external_force_output, arrow.push_force_input)
+        builder.Connect(plant.get_body_poses_output_port(), arrow.body_poses_input)
         set_replay_camera(meshcat, config)
 
     period = config.control_period_s if log_period_s is None else log_period_s

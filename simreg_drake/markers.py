@@ -5,7 +5,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from pydrake.geometry import Box, Meshcat, MeshcatVisualizerParams, Rgba, Sphere
+from pydrake.common.value import AbstractValue
+from pydrake.geometry import Box, Cylinder, Meshcat, MeshcatCone, MeshcatVisualizerParams, Rgba, Sphere
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.systems.framework import EventStatus, LeafSystem
 
@@ -216,6 +217,92 @@ class WalkMarkers(LeafSystem):
     def delete(self) -> None:
         """Removes every marker from the Meshcat scene."""
         self._meshcat.Delete(self._prefix)
+
+
+
+PUSH_COLOR = Rgba(1.0, 0.85, 0.0, 1.0)
+
+
+class PushArrow(LeafSystem):
+    """An arrow in Meshcat for the push force, its tip at the pushed point (live and in recordings).
+
+    Inputs: ``push_force`` (N, world x/y; e.g.
+    :class:`~simreg_drake.push.PushForce`'s ``external_force``) and
+    ``body_poses`` (a MultibodyPlant's ``body_poses`` output): the arrow
+    ends at the point ``p_BoBq_B`` (m, the body frame) of body
+    ``body_index``, where :class:`~simreg_drake.push.PushSpatialForce`
+    applies the force, and points along it, ``length_per_newton_m`` long
+    per newton.  It is hidden while the force is zero.  Publishes only
+    (periodic, ``publish_period_s``, and forced).
+
+    .. pydrake_system::
+
+        name: PushArrow
+        input_ports:
+        - push_force
+        - body_poses
+    """
+
+    def __init__(self, meshcat: Meshcat, body_index, p_BoBq_B=(0.0, 0.0, 0.0), *,
+                 length_per_newton_m: float = 0.02, path: str = "/drake/markers/push",
+                 publish_period_s: float | None = None):
+        super().__init__()
+        if meshcat is None:
+            raise ValueError("PushArrow needs a pydrake.geometry.Meshcat")
+        if not (math.isfinite(length_per_newton_m) and length_per_newton_m > 0):
+            raise ValueError(f"length_per_newton_m: must be > 0 m/N, got {length_per_newton_m}")
+        if publish_period_s is None:
+            publish_period_s = MeshcatVisualizerParams().publish_period
+        if not (math.isfinite(publish_period_s) and publish_period_s > 0):
+            raise ValueError(f"publish_period_s: must be > 0 s, got {publish_period_s}")
+        self._meshcat = meshcat
+        self._body = int(body_index)
+        self._p_BoBq_B = np.asarray(p_BoBq_B, dtype=float).reshape(3)
+        self._m_per_n = float(length_per_newton_m)
+        p = path.rstrip("/")
+        self.paths = {"arrow": p, "shaft_scale": f"{p}/shaft_scale", "shaft": f"{p}/shaft_scale/shaft",
+                      "head": f"{p}/head"}
+        """Meshcat paths: ``arrow`` (moved and toggled), its ``shaft_scale`` (scaled to the length)."""
+        self.push_force_input = self.DeclareVectorInputPort("push_force", 2)
+        self.body_poses_input = self.DeclareAbstractInputPort(
+            "body_poses", AbstractValue.Make([RigidTransform()]))
+        self._head_m = 0.015
+        P = self.paths
+        # The arrow's frame: z along the force, origin at the tail.  The shaft is a unit
+        # cylinder on [0, 1] in z under a scaled frame; the head's apex is at the tip.
+        meshcat.SetObject(P["shaft"], Cylinder(0.003, 1.0), PUSH_COLOR)
+        meshcat.SetTransform(P["shaft"], RigidTransform([0.0, 0.0, 0.5]))
+        meshcat.SetObject(P["head"], MeshcatCone(self._head_m, 0.007, 0.007), PUSH_COLOR)
+        meshcat.SetProperty(P["arrow"], "visible", False)
+        self.DeclarePeriodicPublishEvent(publish_period_s, 0.0, self._publish)
+        self.DeclareForcedPublishEvent(self._publish)
+
+    def arrow_pose(self, force_xy, X_WB: RigidTransform):
+        """(X_WA, shaft length m) of the arrow for a force (N, world x/y) on a body at X_WB; None for no force."""
+        f = np.array([float(force_xy[0]), float(force_xy[1]), 0.0])
+        norm = float(np.linalg.norm(f))
+        if not norm > 0.0:
+            return None
+        u = f / norm
+        tip = X_WB.multiply(self._p_BoBq_B)
+        length = norm * self._m_per_n
+        tail = tip - u * (length + self._head_m)
+        return RigidTransform(RotationMatrix.MakeFromOneVector(u, 2), tail), length
+
+    def _publish(self, context):
+        m, P = self._meshcat, self.paths
+        t = context.get_time()
+        pose = self.arrow_pose(self.push_force_input.Eval(context),
+                               self.body_poses_input.Eval(context)[self._body])
+        if pose is not None:
+            X_WA, length = pose
+            m.SetTransform(P["arrow"], X_WA, time_in_recording=t)
+            m.SetProperty(P["shaft_scale"], "scale", [1.0, 1.0, max(length, _MIN_SCALE)], time_in_recording=t)
+            # MeshcatCone's apex is at its origin and it opens along +z: flip it to point along the arrow.
+            m.SetTransform(P["head"], RigidTransform(RotationMatrix.MakeXRotation(math.pi),
+                                                     [0.0, 0.0, length + self._head_m]), time_in_recording=t)
+        m.SetProperty(P["arrow"], "visible", pose is not None, time_in_recording=t)
+        return EventStatus.Succeeded()
 
 
 # ----------------------------------------------------------------------------

@@ -5,11 +5,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from pydrake.geometry import Meshcat
+from pydrake.math import RigidTransform, RollPitchYaw
 from pydrake.systems.framework import DiagramBuilder
 
 from simreg_drake.config import mighty_walk_config
 from simreg_drake.kernels import point_in_polygon, sole_polygon
-from simreg_drake.markers import (WalkMarkers, bridge_parallelogram, parallelogram_transforms,
+from simreg_drake.markers import (PushArrow, WalkMarkers, bridge_parallelogram, parallelogram_transforms,
                                   static_html_commands)
 from simreg_drake.zmp_saturator import support_region
 
@@ -170,3 +171,54 @@ def test_parallelogram_transforms_map_the_unit_square():
         p = X_outer.multiply(np.array(scale) * X_inner.multiply(np.array([*c, 0.0])))
         mapped.add(tuple(np.round(p[0:2], 9)))
     assert mapped == corners
+
+
+# ----------------------------------------------------------------------------
+# PushArrow
+
+
+def test_push_arrow_ports():
+    """PushArrow reads a 2-vector force and the plant's body poses, and outputs nothing."""
+    arrow = PushArrow(Meshcat(), 1)
+    assert [arrow.get_input_port(i).get_name() for i in range(arrow.num_input_ports())] == [
+        "push_force", "body_poses"]
+    assert arrow.push_force_input.size() == 2 and arrow.num_output_ports() == 0
+
+
+def test_push_arrow_ends_at_the_pushed_point_along_the_force():
+    """The arrow's frame has z along the force and its tip (tail + length + head) at X_WB * p_BoBq_B."""
+    arrow = PushArrow(Meshcat(), 1, p_BoBq_B=(0.01, 0.0, 0.02), length_per_newton_m=0.02)
+    X_WB = RigidTransform(RollPitchYaw(0.0, 0.0, 0.5), [0.3, -0.1, 0.25])
+    X_WA, length = arrow.arrow_pose((3.0, -4.0), X_WB)
+    assert length == pytest.approx(0.1)  # 5 N x 0.02 m/N
+    z = X_WA.rotation().matrix()[:, 2]
+    assert np.allclose(z, [0.6, -0.8, 0.0])
+    tip = X_WA.translation() + z * (length + arrow._head_m)
+    assert np.allclose(tip, X_WB.multiply(np.array([0.01, 0.0, 0.02])))
+    assert arrow.arrow_pose((0.0, 0.0), X_WB) is None
+
+
+def test_push_arrow_is_shown_only_while_pushed():
+    """A forced publish shows the arrow for a non-zero force and hides it for none."""
+    meshcat = Meshcat()
+    arrow = PushArrow(meshcat, 1, path="/test/push")
+    ctx = arrow.CreateDefaultContext()
+    arrow.body_poses_input.FixValue(ctx, [RigidTransform(), RigidTransform([0.0, 0.0, 0.3])])
+    arrow.push_force_input.FixValue(ctx, np.array([2.0, 0.0]))
+    arrow.ForcedPublish(ctx)
+    X, props = scene(meshcat)
+    assert props[("/test/push", "visible")] is True
+    assert props[("/test/push/shaft_scale", "scale")] == pytest.approx([1.0, 1.0, 0.04])
+    assert np.allclose(X["/test/push"][0:3, 2], [1.0, 0.0, 0.0])  # z axis along +x
+    arrow.push_force_input.FixValue(ctx, np.array([0.0, 0.0]))
+    arrow.ForcedPublish(ctx)
+    _, props = scene(meshcat)
+    assert props[("/test/push", "visible")] is False
+
+
+def test_push_arrow_refuses_bad_arguments():
+    """No Meshcat, or a non-positive arrow scale, is refused naming the argument."""
+    with pytest.raises(ValueError):
+        PushArrow(None, 1)
+    with pytest.raises(ValueError, match="length_per_newton_m"):
+        PushArrow(Meshcat(), 1, length_per_newton_m=0.0)

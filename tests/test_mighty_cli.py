@@ -70,4 +70,9 @@ def test_mighty_dynamic_walk_writes_measured_columns_and_contact_forces(tmp_path
     animated = {a["path"] for c in static_html_commands((out / "recording.html").read_text())
                 if c.get("type") == "set_animation" for a in c["animations"]}
     assert any(p.startswith("/drake/contact_forces/") for p in animated)  # contact force arrows recorded
+    clips = {a["path"]: {t["name"]: t["keys"] for t in a["clip"]["tracks"]}
+             for c in static_html_commands((out / "recording.html").read_text())
+             if c.get("type") == "set_animation" for a in c["animations"]}
+    shown = [k["value"] for k in clips["/drake/markers/push"][".visible"]]
+    assert True in shown and shown[-1] is False  # the push's arrow, shown during the push only
     assert ",push,," in (out / "events.csv").read_text() and summary["pushes"] == [[0.05, 0.5, 0.0, 0.05]]
