@@ -112,7 +112,8 @@ class IkObserver(LeafSystem):
     cross its limit is put on the limit and held there while the others are
     re-solved (so q never leaves the limits); a step is scaled down to at
     most ``max_step_rad`` per joint.  The output therefore has no lag on its
-    inputs; the stored q is only the warm start.
+    inputs; the stored q and the one before it are only the warm start
+    (:meth:`warm_start`, their linear extrapolation).
 
     **Unreachable targets.**  When the solution is still more than
     ``unreachable_m`` (COM or sole position) or ``unreachable_m /
@@ -210,6 +211,8 @@ class IkObserver(LeafSystem):
         self.foot_positions_input = self.DeclareVectorInputPort("foot_positions", 6)
         self.support_input = self.DeclareVectorInputPort("support", SUPPORT_SIZE)
         self._q_index = self.DeclareDiscreteState(BasicVector(q0))
+        # The solution of the tick before: with q it extrapolates the warm start.
+        self._q_prev_index = self.DeclareDiscreteState(BasicVector(q0))
         # [unreachable now (0/1), worst residual of the episode (m), episode start (s)]
         self._status_index = self.DeclareDiscreteState(BasicVector([0.0, 0.0, 0.0]))
         self._solution_size = self._nq + 3
@@ -250,6 +253,7 @@ class IkObserver(LeafSystem):
         q[self._quat] /= np.linalg.norm(q[self._quat])
         q[self._joint_q] = np.clip(q[self._joint_q], self._joint_lower, self._joint_upper)
         context.get_mutable_discrete_state(self._q_index).SetFromVector(q)
+        context.get_mutable_discrete_state(self._q_prev_index).SetFromVector(q)
 
     def forward_kinematics(self, q) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(COM (3), left sole position (3), right sole position (3)) of q, m, world."""
@@ -377,14 +381,25 @@ class IkObserver(LeafSystem):
         return (bool(s[4] > 0.5), bool(s[5] > 0.5))
 
     def _calc_solution(self, context, value):
-        q_state = context.get_discrete_state(self._q_index).get_value()
         q, com_err, foot_err, ori_err = self.solve(
-            q_state, self.desired_com_input.Eval(context), self.foot_positions_input.Eval(context),
-            self._grounded(context))
+            self.warm_start(context), self.desired_com_input.Eval(context),
+            self.foot_positions_input.Eval(context), self._grounded(context))
         out = np.empty(self._solution_size)
         out[:self._nq] = q
         out[self._nq:] = (com_err, foot_err, ori_err)
         value.set_value(out)
+
+    def warm_start(self, context) -> np.ndarray:
+        """The tick's first guess: q + (q - q_prev), the last two solutions extrapolated (within the limits).
+
+        Targets that move smoothly then need about one Newton step a tick
+        instead of two; the solution is the same to the tolerance.
+        """
+        q = context.get_discrete_state(self._q_index).get_value()
+        start = 2.0 * q - context.get_discrete_state(self._q_prev_index).get_value()
+        start[self._quat] /= np.linalg.norm(start[self._quat])
+        start[self._joint_q] = np.clip(start[self._joint_q], self._joint_lower, self._joint_upper)
+        return start
 
     def _solution(self, context) -> np.ndarray:
         return self._solution_cache.Eval(context)
@@ -401,6 +416,8 @@ class IkObserver(LeafSystem):
     def _update(self, context, discrete_state):
         sol = self._solution(context)
         com_err, foot_err, ori_err = (float(x) for x in sol[self._nq:])
+        discrete_state.get_mutable_vector(self._q_prev_index).SetFromVector(
+            context.get_discrete_state(self._q_index).get_value())
         discrete_state.get_mutable_vector(self._q_index).SetFromVector(sol[:self._nq])
         status = context.get_discrete_state(self._status_index).get_value()
         residual = max(com_err, foot_err, ori_err * self._ori_len)

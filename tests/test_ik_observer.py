@@ -159,6 +159,25 @@ def test_moving_targets_are_tracked_tick_by_tick(ik, fk_plant):
     assert worst < 1e-3
 
 
+def test_warm_start_extrapolates_the_last_two_solutions(ik, fk_plant):
+    """After ticks on a moving target the warm start is 2 q - q_prev (within limits); set_positions resets it to q."""
+    ctx = ik.CreateDefaultContext()
+    sim = Simulator(ik, ctx)
+    assert np.allclose(ik.warm_start(ctx), ik.initial_positions())  # no motion yet: the standing pose
+    for k in range(1, 4):
+        ik.desired_com_input.FixValue(ctx, [0.002 * k, 0.0, H])
+        ik.foot_positions_input.FixValue(ctx, STANDING_FEET)
+        sim.AdvanceTo(k * DT + 1e-9)
+    q, q_prev = ctx.get_discrete_state(0).get_value(), ctx.get_discrete_state(1).get_value()
+    assert not np.allclose(q, q_prev)
+    start = ik.warm_start(ctx)
+    expected = 2.0 * q - q_prev
+    assert np.allclose(start[7:], expected[7:]) and np.allclose(start[4:7], expected[4:7])
+    assert_within_limits(fk_plant, start)
+    ik.set_positions(ctx, q)
+    assert np.allclose(ik.warm_start(ctx), q)
+
+
 def test_unreachable_target_warns_once_and_stays_finite(ik, fk_plant):
     feet_apart = [0.0, 0.5, 0.0, 0.0, -0.5, 0.0]  # 1 m apart
     ctx = fixed_context(ik, [0.0, 0.0, H], feet_apart)
