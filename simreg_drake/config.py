@@ -67,16 +67,48 @@ class FullBodyConfig:
     desired one (the pendulum has no swinging leg; mighty's legs are 44 %
     of its mass)."""
 
+    stance_feedback: bool = False
+    """Beyond the paper: in single support the swinging sole's target (x,
+    y) is moved by minus the stance sole's measured offset from its
+    footprint (``stance_feedback``), so the offsets of the real soles from
+    their footprints do not carry into the next landings and add up."""
+    contact_touchdown_theta: float = 1.0
+    """The swing foot also lands (touchdown of the gait transition) when the
+    plant reports it on the ground (``foot_contact``) once its swing
+    progress theta of eq. (10) reaches this, in (0, 1]; 1: only theta = 1
+    (the paper's kinematic touchdown).  A real foot, a millimetre or two
+    low, meets the ground some 10 ms before theta = 1, still moving."""
+
+    force_difference_gain_m_per_ns: float = 0.0
+    """Beyond the paper: in double support the soles' height targets move
+    apart at this rate (m/(N s)) per newton of error between the measured
+    and the desired split of the weight (the desired ZMP's, lever rule), so
+    the real ZMP follows the desired one between the feet (foot force
+    difference control, ``foot_force_control``); 0 disables."""
+    force_difference_leak_s: float = 0.2
+    """Time constant (s) with which that height difference returns to 0."""
+    force_difference_filter_s: float = 0.02
+    """Time constant (s) of the low-pass on the measured normal forces it
+    feeds back (unfiltered, standing rang at 50 Hz)."""
+
     def validate(self) -> "FullBodyConfig":
         for name in ("time_step_s", "kp_nm_per_rad", "kd_nms_per_rad", "friction",
                      "contact_sphere_radius_m", "contact_threshold_n"):
             _positive(self, f"full_body.{name}", getattr(self, name))
         if not _finite(self.time_step_s) or self.time_step_s > 0.01:
             raise ConfigError(f"full_body.time_step_s: must be in (0, 0.01] s, got {self.time_step_s}")
+        v = self.force_difference_gain_m_per_ns
+        if not _finite(v) or v < 0:
+            raise ConfigError(f"full_body.force_difference_gain_m_per_ns: must be >= 0 m/(N s) (0 disables), got {v}")
+        _positive(self, "full_body.force_difference_leak_s", self.force_difference_leak_s)
+        _positive(self, "full_body.force_difference_filter_s", self.force_difference_filter_s)
+        v = self.contact_touchdown_theta
+        if not _finite(v) or not 0.0 < v <= 1.0:
+            raise ConfigError(f"full_body.contact_touchdown_theta: must be in (0, 1], got {v}")
         v = self.fall_height_fraction
         if not _finite(v) or not 0.0 < v < 1.0:
             raise ConfigError(f"full_body.fall_height_fraction: must be in (0, 1), got {v}")
-        for name in ("feedforward", "momentum_compensation"):
+        for name in ("feedforward", "momentum_compensation", "stance_feedback"):
             if not isinstance(getattr(self, name), bool):
                 raise ConfigError(f"full_body.{name}: must be true or false, got {getattr(self, name)!r}")
         v = self.feedforward_cop_margin_m
@@ -298,18 +330,31 @@ def mighty_dynamic_walk_config() -> WalkConfig:
     * the servos get inverse-dynamics feed-forward (which keeps the soles'
       centres of pressure within what mighty's feet and ankle motors can
       take) and the IP observer compensates the swinging leg's angular
-      momentum.
+      momentum;
+    * the loop closes on the plant's contact and forces as well as on its
+      COM: the swinging foot lands when it touches the ground once theta
+      >= 0.8 (it meets the ground some 12 ms before theta = 1, still
+      moving), foot force difference control shares the weight between
+      the soles in double support as the desired ZMP asks (the real ZMP
+      lagged the desired one there by 1 - 2 cm, and each double support
+      sped the COM up by 0.05 m/s, twice the pendulum's), and the swinging
+      sole's target is corrected by the stance sole's measured offset
+      (the feet landed 0.7 mm short each step, and the offsets added up);
+    * the IP observer's pull toward the measured COM is 1.5 rad/s (at 3
+      the 20 steps fall at the 16th, at 2 in the stop).
 
     The paper's gait parameters (r, poles) are kept.  Status (issue 4): it
-    stands, starts and takes seven steps, each landing within 6 mm of its
-    footprint, then falls (README, "Full-body dynamics").
+    stands, walks its 20 steps and stops, every landing within 5 mm of its
+    footprint (README, "Full-body dynamics").
     """
     base = mighty_walk_config()
     return dataclasses.replace(
         base, steps=20, stride_m=0.07, sole_toe_m=0.04, sole_heel_m=0.035, sole_side_m=0.03,
         max_foot_lag_m=0.01, swing_height_m=0.015, swing_profile="box", foot_max_speed_mps=0.6,
-        foot_max_accel_mps2=3.0, land_on_circle=False,
-        full_body=dataclasses.replace(base.full_body, feedforward=True, momentum_compensation=True)).validate()
+        foot_max_accel_mps2=3.0, land_on_circle=False, observer_bandwidth_radps=1.5,
+        full_body=dataclasses.replace(base.full_body, feedforward=True, momentum_compensation=True,
+                                      contact_touchdown_theta=0.8, force_difference_gain_m_per_ns=3e-4,
+                                      stance_feedback=True)).validate()
 
 
 def _finite(v) -> bool:

@@ -55,6 +55,8 @@ from . import mighty
 from .com_estimator import ComEstimator
 from .config import WalkConfig
 from .contact_zmp import ContactZmpSensor
+from .foot_force_control import FootForceDifferenceControl
+from .stance_feedback import StanceFootFeedback
 from .baseline_diagram import ZMP_PREVIEW_LOGGED_PORTS, controller_outputs
 from .diagram import LOGGED_PORTS, WalkingDiagram, add_walking_controller
 from .errors import ConfigError
@@ -430,7 +432,8 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
     torso = plant.GetBodyByName(mighty.TORSO_BODY)
     push = builder.AddNamedSystem("push_force", PushSpatialForce(torso.index(), torso.default_com(), pushes))
     builder.Connect(push.spatial_forces_output, plant.get_applied_spatial_force_input_port())
-    estimator = builder.AddNamedSystem("com_estimator", ComEstimator(plant, [instance]))
+    sole_frames = [plant.GetFrameByName(mighty.SOLE_FRAMES[side], instance) for side in ("left", "right")]
+    estimator = builder.AddNamedSystem("com_estimator", ComEstimator(plant, [instance], sole_frames))
     builder.Connect(plant.get_state_output_port(instance), estimator.plant_state_input)
     feet_bodies = {side: [plant.GetFrameByName(mighty.SOLE_FRAMES[side]).body(),
                           plant.GetBodyByName(mighty.FOOT_BODIES[side])] for side in ("left", "right")}
@@ -446,6 +449,8 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
     if controller == "simreg":
         systems = add_walking_controller(builder, config, estimator.com_state_output, None,
                                          observer_zmp_offset_port=offset)
+        # The transitions read the grounded feet from contact (full_body.contact_touchdown_theta).
+        builder.Connect(sensor.foot_contact_output, systems["gait_transition"].foot_contact_input)
     elif controller == "zmp-preview":
         from .baseline_diagram import add_zmp_preview_controller
         if schedule is None or horizon_s is None:
@@ -460,7 +465,27 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
     systems["ik_observer"] = ik
     builder.Connect(roles["desired_com"], ik.desired_com_input)
     feet_port = roles["foot_positions"]
-    builder.Connect(feet_port, ik.foot_positions_input)
+    if fb.stance_feedback:  # beyond the paper (stance_feedback)
+        stance = builder.AddNamedSystem("stance_feedback", StanceFootFeedback())
+        systems["stance_feedback"] = stance
+        builder.Connect(feet_port, stance.foot_positions_input)
+        builder.Connect(estimator.sole_positions_output, stance.sole_positions_input)
+        builder.Connect(roles["support"], stance.support_input)
+        ik_feet_port = stance.foot_positions_output
+    else:
+        ik_feet_port = feet_port
+    if fb.force_difference_gain_m_per_ns > 0.0:  # beyond the paper (foot_force_control)
+        ffd = builder.AddNamedSystem("foot_force_control", FootForceDifferenceControl(
+            config.control_period_s, fb.force_difference_gain_m_per_ns, fb.force_difference_leak_s,
+            force_filter_s=fb.force_difference_filter_s))
+        systems["foot_force_control"] = ffd
+        builder.Connect(ik_feet_port, ffd.foot_positions_input)
+        builder.Connect(roles["support"], ffd.support_input)
+        builder.Connect(systems["zmp_saturator"].desired_zmp_output, ffd.desired_zmp_input)
+        builder.Connect(sensor.foot_normal_forces_output, ffd.foot_normal_forces_input)
+        builder.Connect(ffd.foot_positions_output, ik.foot_positions_input)
+    else:
+        builder.Connect(ik_feet_port, ik.foot_positions_input)
     builder.Connect(roles["support"], ik.support_input)
     if feedforward is not None:
         systems["feedforward"] = feedforward

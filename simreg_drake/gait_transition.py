@@ -25,7 +25,10 @@ class GaitTransition(LeafSystem):
       |x_S - x_K0 + s| of eq. (10) are stored.
     * **Touchdown** (single -> double): when the filtered swing foot has
       travelled the landing radius, theta of eq. (10) = 1, i.e. when eq. (9)
-      brings it back to the ground.  It stands where it landed, becomes the
+      brings it back to the ground; or, with the optional ``foot_contact``
+      input connected (the full body: 1 for a foot the plant reports on the
+      ground), as soon as the swinging foot touches the ground once theta
+      >= ``full_body.contact_touchdown_theta``.  It stands where it landed, becomes the
       pivoting foot, and the step count increases.
     * **Goal state**, eq. (11): ref x = x_S + r s, ref y = y_S on the pivot.
       In the ``modified`` reading the lateral reference is blended with the
@@ -46,6 +49,7 @@ class GaitTransition(LeafSystem):
         - com_state
         - desired_zmp
         - filtered_foot_positions
+        - foot_contact (optional)
         output_ports:
         - gait_state
         - reference_com
@@ -62,16 +66,19 @@ class GaitTransition(LeafSystem):
         self.com_state_input = self.DeclareVectorInputPort("com_state", 4)
         self.desired_zmp_input = self.DeclareVectorInputPort("desired_zmp", 2)
         self.filtered_foot_positions_input = self.DeclareVectorInputPort("filtered_foot_positions", 4)
+        # Optional (the full body): which feet the plant reports on the ground, 1/0 (left, right).
+        self.foot_contact_input = self.DeclareVectorInputPort("foot_contact", 2)
+        self._contact_theta = config.full_body.contact_touchdown_theta
         self._state_index = self.DeclareDiscreteState(BasicVector(self.initial_gait_state()))
         xd = {self.xd_ticket()}
-        feet = self.filtered_foot_positions_input.ticket()
+        feet = {self.filtered_foot_positions_input.ticket(), self.foot_contact_input.ticket()}
         self.gait_state_output = self.DeclareStateOutputPort("gait_state", self._state_index)
         self.reference_com_output = self.DeclareVectorOutputPort(
-            "reference_com", 2, self._calc_reference_com, prerequisites_of_calc=xd | {feet})
+            "reference_com", 2, self._calc_reference_com, prerequisites_of_calc=xd | feet)
         self.support_output = self.DeclareVectorOutputPort(
             "support", SUPPORT_SIZE, self._calc_support, prerequisites_of_calc=xd)
         self.touchdown_output = self.DeclareVectorOutputPort(
-            "touchdown", 1, self._calc_touchdown, prerequisites_of_calc=xd | {feet})
+            "touchdown", 1, self._calc_touchdown, prerequisites_of_calc=xd | feet)
         self.DeclarePeriodicDiscreteUpdateEvent(config.control_period_s, 0.0, self._update)
 
     # ------------------------------------------------------------------ state
@@ -99,8 +106,15 @@ class GaitTransition(LeafSystem):
         k = gs.kicking(g)
         return swing_progress(feet[2 * k:2 * k + 2], g[gs.KICK0_X:gs.KICK0_Y + 1], g[gs.RADIUS])
 
-    def _lands(self, g, feet) -> bool:
-        return gs.is_single(g) and self._progress(g, feet) >= 1.0
+    def _lands(self, g, feet, context) -> bool:
+        if not gs.is_single(g):
+            return False
+        theta = self._progress(g, feet)
+        if theta >= 1.0:
+            return True
+        if theta < self._contact_theta or not self.foot_contact_input.HasValue(context):
+            return False
+        return self.foot_contact_input.Eval(context)[gs.kicking(g)] > 0.5
 
     # ---------------------------------------------------------------- outputs
     # The 1 kHz calcs read the state once as a list of floats (numpy scalars
@@ -120,7 +134,7 @@ class GaitTransition(LeafSystem):
 
     def _calc_touchdown(self, context, output):
         g = context.get_discrete_state(self._state_index).get_value().tolist()
-        lands = gs.is_single(g) and self._lands(g, self.filtered_foot_positions_input.Eval(context).tolist())
+        lands = self._lands(g, self.filtered_foot_positions_input.Eval(context).tolist(), context)
         output.SetAtIndex(0, 1.0 if lands else 0.0)
 
     # ----------------------------------------------------------------- update
@@ -131,7 +145,7 @@ class GaitTransition(LeafSystem):
         c = self._cfg
         if gs.is_single(g):
             feet = self.filtered_foot_positions_input.Eval(context).tolist()
-            if not self._lands(g, feet):
+            if not self._lands(g, feet, context):
                 return
             k = gs.kicking(g)
             g[gs.LEFT_X + 2 * k:gs.LEFT_X + 2 * k + 2] = feet[2 * k:2 * k + 2]

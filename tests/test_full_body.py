@@ -136,6 +136,8 @@ def test_new_fields_default_to_the_paper():
     assert (c.swing_profile, c.foot_max_speed_mps, c.foot_max_accel_mps2, c.land_on_circle) == \
         ("ellipse", 0.0, 0.0, False)
     assert not c.full_body.feedforward and not c.full_body.momentum_compensation
+    assert (c.full_body.contact_touchdown_theta, c.full_body.force_difference_gain_m_per_ns,
+            c.full_body.stance_feedback) == (1.0, 0.0, False)
     assert isinstance(build_walking_diagram(c).system("foot_filter"), FootTargetFilter)
     d = mighty_dynamic_walk_config()
     assert isinstance(build_walking_diagram(d).system("foot_filter"), BoundedFootTrajectory)
@@ -150,6 +152,20 @@ def test_new_fields_default_to_the_paper():
 def test_new_fields_are_validated(fields, name):
     with pytest.raises(ConfigError, match=name):
         WalkConfig(**fields).validate()
+
+
+@pytest.mark.parametrize("fields, name", [
+    (dict(contact_touchdown_theta=0.0), "contact_touchdown_theta"),
+    (dict(contact_touchdown_theta=1.5), "contact_touchdown_theta"),
+    (dict(force_difference_gain_m_per_ns=-1e-3), "force_difference_gain_m_per_ns"),
+    (dict(force_difference_leak_s=0.0), "force_difference_leak_s"),
+    (dict(stance_feedback="yes"), "stance_feedback"),
+])
+def test_new_full_body_fields_are_validated(fields, name):
+    """Out-of-range closed-loop fields of full_body are refused naming the field."""
+    fb = dataclasses.replace(WalkConfig().full_body, **fields)
+    with pytest.raises(ConfigError, match=name):
+        WalkConfig(full_body=fb).validate()
 
 
 def test_momentum_compensation_needs_feedforward():
@@ -262,8 +278,9 @@ def test_dynamic_walk_starts_walks_four_steps_and_stops():
     assert s["steps"] == 4
     kinds = [e["event"] for e in r.events]
     assert kinds == ["liftoff", "touchdown"] * 4
-    assert [e["x"] for e in r.events if e["event"] == "touchdown"] == pytest.approx(
-        [cfg.stride_m * (i + 1) for i in range(4)], abs=3e-3)
+    # The foot lands on contact, up to 20 % of the way before eq. (10)'s circle: strides of 0.06 - 0.07 m.
+    landed = [e["x"] for e in r.events if e["event"] == "touchdown"]
+    assert all(0.85 * cfg.stride_m <= b - a <= 1.01 * cfg.stride_m for a, b in zip([0.0] + landed, landed))
     assert max(r.landing_errors_m) < 0.005
     assert s["min_torso_height_fraction"] > 0.95 and s["min_body_height_m"] > 0.02
     assert s["final_com_speed"] < 0.02  # came to rest

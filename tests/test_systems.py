@@ -307,17 +307,17 @@ def _state(ctx):
 
 
 def test_gait_transition_ports():
-    """GaitTransition ports: com_state(4), desired_zmp(2), filtered_foot_positions(4) -> 13, 2, 6, 1."""
+    """GaitTransition ports: com_state(4), desired_zmp(2), filtered_foot_positions(4), foot_contact(2) -> 13, 2, 6, 1."""
     assert _ports(GaitTransition(CFG)) == (
-        [("com_state", 4), ("desired_zmp", 2), ("filtered_foot_positions", 4)],
+        [("com_state", 4), ("desired_zmp", 2), ("filtered_foot_positions", 4), ("foot_contact", 2)],
         [("gait_state", gs.SIZE), ("reference_com", 2), ("support", 6), ("touchdown", 1)])
 
 
 def test_gait_transition_feedthrough():
-    """gait_state and support have no feedthrough; reference_com and touchdown only from the filtered feet."""
+    """gait_state and support have no feedthrough; reference_com and touchdown only from the feet and their contact."""
     ft = _feedthrough(GaitTransition(CFG))
     for (i, o), v in ft.items():
-        expected = i == "filtered_foot_positions" and o in ("reference_com", "touchdown")
+        expected = i in ("filtered_foot_positions", "foot_contact") and o in ("reference_com", "touchdown")
         assert v == expected, (i, o)
 
 
@@ -410,6 +410,27 @@ def test_gait_transition_touchdown_exactly_at_radius():
     assert gt.touchdown_output.Eval(ctx)[0] == 0.0
     before = _state(ctx)
     np.testing.assert_array_equal(_update_once(gt, ctx), before)
+
+
+def test_gait_transition_touchdown_on_contact_late_in_the_swing():
+    """With foot_contact connected the swinging foot lands on contact once theta >= contact_touchdown_theta."""
+    import dataclasses
+    cfg = dataclasses.replace(CFG, full_body=dataclasses.replace(CFG.full_body, contact_touchdown_theta=0.8))
+    gt = GaitTransition(cfg.validate())
+    for x, contact, lands in ((0.27, (1, 1), True), (0.27, (1, 0), False), (0.21, (1, 1), False)):
+        ctx = _gait_context(gt, _single_right_swing(), feet=[0.0, FY, x, -FY])
+        assert gt.touchdown_output.Eval(ctx)[0] == 0.0  # not connected: theta = 0.9 or 0.7 < 1
+        _fix(gt, ctx, foot_contact=contact)
+        assert gt.touchdown_output.Eval(ctx)[0] == float(lands), (x, contact)
+        g = _update_once(gt, ctx)
+        assert (g[gs.PHASE] == gs.DOUBLE) == lands
+        if lands:
+            np.testing.assert_allclose(g[gs.RIGHT_X:gs.RIGHT_Y + 1], [x, -FY])  # where it touched
+    # The paper's default (1.0): contact before theta = 1 does not land.
+    gt1 = GaitTransition(CFG)
+    ctx = _gait_context(gt1, _single_right_swing(), feet=[0.0, FY, 0.29, -FY])
+    _fix(gt1, ctx, foot_contact=(1, 1))
+    assert gt1.touchdown_output.Eval(ctx)[0] == 0.0
 
 
 def test_gait_transition_left_swing_touchdown():
