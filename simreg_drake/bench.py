@@ -405,7 +405,7 @@ def time_full_body(repeats: int, stand_s: float = 3.0, walk_s: float = 1.6) -> d
 
     ``stand``: :func:`~simreg_drake.config.mighty_dynamic_walk_config` with
     no steps for ``stand_s``; ``walk``: its walk for ``walk_s`` (1.6 s: the
-    first two steps; the 20-step walk falls at its eighth, issue 4).  Wall
+    first two steps).  Wall
     times are the simulator loops (``wall_time``); the plant's share is
     :func:`plant_alone` over the standing run's loop (the rest is the
     controller's Python systems, the IK, the sensors and the loggers).

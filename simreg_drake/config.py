@@ -340,8 +340,9 @@ def mighty_dynamic_walk_config() -> WalkConfig:
       sped the COM up by 0.05 m/s, twice the pendulum's), and the swinging
       sole's target is corrected by the stance sole's measured offset
       (the feet landed 0.7 mm short each step, and the offsets added up);
-    * the IP observer's pull toward the measured COM is 1.5 rad/s (at 3
-      the 20 steps fall at the 16th, at 2 in the stop).
+    * the IP observer's pull toward the measured COM is 1.5 rad/s (with
+      the first two of these pieces, at 3 rad/s the 20 steps fell at the
+      16th, at 2 rad/s in the stop).
 
     The paper's gait parameters (r, poles) are kept.  Status (issue 4): it
     stands, walks its 20 steps and stops, every landing within 5 mm of its

@@ -5,11 +5,11 @@ considered"); here mighty's MultibodyPlant, with ground contact and
 PD-servoed joints within their stall torques, is the plant, and the
 controller reads back what the plant measures.
 
-Status (issue 4): standing, and walks of up to six steps with their stop,
-work (tests/test_full_body_groundwork.py, tests/test_full_body.py runs
-four); the 20 steps of :func:`~simreg_drake.config.mighty_dynamic_walk_config`
-fall at the eighth (the README, "Full-body dynamics", says why).
-``simreg-drake walk --model mighty-dynamic`` runs it.
+Status (issue 4): standing, and the 20 steps of
+:func:`~simreg_drake.config.mighty_dynamic_walk_config` with their stop,
+work (tests/test_full_body_groundwork.py; tests/test_full_body.py runs
+four steps); strides of 0.08 m and more fall (the README, "Full-body
+dynamics").  ``simreg-drake walk --model mighty-dynamic`` runs it.
 
 Loop (every control tick, 1 kHz):
 
@@ -29,7 +29,14 @@ Loop (every control tick, 1 kHz):
   ``feedforward`` (:class:`InverseDynamicsFeedForward`) adds the inverse
   dynamics of the desired motion through the actuation input;
 * ``contact_zmp`` measures the ZMP (centre of pressure of the contact
-  forces) and which feet touch the ground.
+  forces) and which feet touch the ground; the gait transition lands the
+  swinging foot on contact (``full_body.contact_touchdown_theta``);
+* beyond the paper, ``foot_force_control`` (with
+  ``full_body.force_difference_gain_m_per_ns``) moves the soles' height
+  targets so the weight splits in double support as the desired ZMP asks,
+  and ``stance_feedback`` (with ``full_body.stance_feedback``) corrects
+  the swinging sole's target by the stance sole's measured offset, both
+  between the controller's foot positions and the IK.
 
 Contact: Drake's discrete SAP solver, point contact, a small sphere at each
 sole corner (the sole boxes themselves are kept out of contact with the
@@ -408,8 +415,9 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
     Systems: ``plant`` (MultibodyPlant, discrete ``full_body.time_step_s``),
     ``scene_graph``, ``com_estimator``, ``contact_zmp``, the controller
     blocks of :func:`~simreg_drake.diagram.add_walking_controller`,
-    ``ik_observer``, ``joint_targets``, ``joint_state_targets``; with a
-    Meshcat also ``meshcat_visualizer``, ``contact_visualizer`` (contact
+    ``ik_observer``, ``joint_targets``, ``joint_state_targets``, and as
+    configured ``feedforward``, ``stance_feedback``, ``foot_force_control``;
+    with a Meshcat also ``meshcat_visualizer``, ``contact_visualizer`` (contact
     forces as arrows), ``markers`` and ``push_arrow`` (the push force, an
     arrow at the pushed point).  Loggers as in the pendulum diagram
     plus the IK's, the measured ZMP, the feet's normal forces, the COM
