@@ -67,6 +67,9 @@ def build_parser() -> argparse.ArgumentParser:
     w.add_argument("--duration", type=_float("--duration"), default=None, metavar="T",
                    help="simulated time in seconds (default 5; 8 for --model mighty, whose "
                         "shorter strides take longer; 15 for mighty-dynamic)")
+    w.add_argument("--urdf", metavar="FILE.urdf",
+                   help="a URDF of mighty (same robot, joint and frame names) instead of the bundled "
+                        "models/mighty.urdf (--model mighty, mighty-dynamic)")
     w.add_argument("--out", default="out", metavar="DIR", help="output folder (default out)")
     w.add_argument("--no-figures", action="store_true", help="skip fig10.png / fig11.png")
     w.add_argument("--push", action="append", default=[], metavar="T,FX,FY,DURATION",
@@ -163,6 +166,10 @@ def _config_from_args(args) -> WalkConfig:
         overrides["stride_m"] = args.stride
     if args.reading is not None:
         overrides["reading"] = args.reading
+    if getattr(args, "urdf", None) is not None:
+        if model not in ("mighty", "mighty-dynamic"):
+            raise ConfigError("--urdf: needs --model mighty or mighty-dynamic (the pendulum has no URDF)")
+        overrides["mighty_urdf"] = args.urdf
     try:
         cfg = cfg.with_overrides(**overrides)
         if model in ("mighty", "mighty-dynamic"):
@@ -171,7 +178,7 @@ def _config_from_args(args) -> WalkConfig:
         return cfg
     except ConfigError as e:
         # Name the option the user typed, not only the configuration field.
-        option = {"steps": "--steps", "stride_m": "--stride", "reading": "--reading"}
+        option = {"steps": "--steps", "stride_m": "--stride", "reading": "--reading", "mighty_urdf": "--urdf"}
         field_name = str(e).split(":", 1)[0]
         if field_name in overrides and field_name in option:
             raise ConfigError(f"{option[field_name]} ({e})") from None

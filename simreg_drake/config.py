@@ -199,6 +199,13 @@ class WalkConfig:
     """Initial feet at (0, +foot_y) left and (0, -foot_y) right."""
     initial_com_m: list[float] = field(default_factory=lambda: [0.0, 0.0])
 
+    # --- the robot (--model mighty, mighty-dynamic) ---
+    mighty_urdf: str = ""
+    """Path of a URDF of mighty to load instead of the bundled
+    ``models/mighty.urdf`` (e.g. with other masses): the same robot name,
+    joint, link and frame names; relative paths are from the working
+    folder.  Empty: the bundled model."""
+
     # --- full-body dynamics (--model mighty-dynamic only) ---
     full_body: FullBodyConfig = field(default_factory=FullBodyConfig)
 
@@ -274,6 +281,14 @@ class WalkConfig:
         v = self.control_period_s
         if not _finite(v) or not 1e-4 <= v <= 0.01:
             raise ConfigError(f"control_period_s: must be in [0.0001, 0.01] s (10 kHz to 100 Hz), got {v}")
+        if not isinstance(self.mighty_urdf, str):
+            raise ConfigError(f"mighty_urdf: must be a path (string), got {self.mighty_urdf!r}")
+        if self.mighty_urdf:
+            p = Path(self.mighty_urdf)
+            if not p.exists():
+                raise ConfigError(f"mighty_urdf: no such file: {self.mighty_urdf}")
+            if not p.is_file():
+                raise ConfigError(f"mighty_urdf: {self.mighty_urdf} is not a regular file")
         if not isinstance(self.full_body, FullBodyConfig):
             raise ConfigError(f"full_body: must be a mapping of FullBodyConfig fields, got {self.full_body!r}")
         self.full_body.validate()

@@ -130,7 +130,7 @@ def add_mighty_dynamic_plant(builder: DiagramBuilder, config: WalkConfig):
     plant, scene_graph = AddMultibodyPlant(
         MultibodyPlantConfig(time_step=fb.time_step_s, discrete_contact_approximation="sap",
                              contact_model="point"), builder)
-    instance = mighty.add_mighty(plant)
+    instance = mighty.add_mighty(plant, urdf_path=config.mighty_urdf)
     sole_bodies = add_ground_and_sole_contacts(plant, config)
     for i in range(plant.num_actuators()):
         plant.get_mutable_joint_actuator(JointActuatorIndex(i)).set_controller_gains(
@@ -201,7 +201,7 @@ class InverseDynamicsFeedForward(LeafSystem):
     def __init__(self, config: WalkConfig, *, cop_margin_m: float = 0.006, moment_length_m: float = 0.05,
                  momentum_filter_s: float = 0.005, ankle_torque_use: float = 0.85, ik_tolerance_m: float = 1e-3):
         super().__init__()
-        self._plant = plant = make_mighty_plant()
+        self._plant = plant = make_mighty_plant(config.mighty_urdf)
         self._ctx = plant.CreateDefaultContext()
         self._period = config.control_period_s
         self._world = plant.world_frame()

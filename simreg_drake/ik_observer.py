@@ -31,10 +31,13 @@ class IkUnreachableWarning(UserWarning):
     """The IK targets are farther than the tolerance from every pose mighty can take."""
 
 
-def make_mighty_plant() -> MultibodyPlant:
-    """A finalized continuous MultibodyPlant holding only mighty (27 positions, 26 velocities)."""
+def make_mighty_plant(urdf_path: str = "") -> MultibodyPlant:
+    """A finalized continuous MultibodyPlant holding only mighty (27 positions, 26 velocities).
+
+    ``urdf_path``: a URDF of mighty instead of the bundled one (the config's ``mighty_urdf``).
+    """
     plant = MultibodyPlant(0.0)
-    mighty.add_mighty(plant)
+    mighty.add_mighty(plant, urdf_path=urdf_path)
     plant.Finalize()
     return plant
 
@@ -170,7 +173,7 @@ class IkObserver(LeafSystem):
         self._max_step = float(max_step_rad)
 
         if plant is None:
-            plant = make_mighty_plant()
+            plant = make_mighty_plant(config.mighty_urdf)
         if not plant.is_finalized():
             raise ConfigError("IkObserver needs a finalized MultibodyPlant")
         if not plant.HasModelInstanceNamed(mighty.MODEL_NAME):

@@ -140,8 +140,8 @@ def add_mighty_package(package_map: PackageMap) -> None:
     package_map.AddPackageXml(str(package_xml))
 
 
-def add_mighty(plant: MultibodyPlant, *, model_name_prefix: str = "") -> ModelInstanceIndex:
-    """Parse mighty from :data:`MIGHTY_URDF_URL` into ``plant``; return its instance.
+def add_mighty(plant: MultibodyPlant, *, model_name_prefix: str = "", urdf_path: str = "") -> ModelInstanceIndex:
+    """Parse mighty from :data:`MIGHTY_URDF_URL` (or ``urdf_path``) into ``plant``; return its instance.
 
     The instance is named ``mighty`` (``<prefix>::mighty`` with a
     ``model_name_prefix``). The torso is left free: Drake gives it a
@@ -149,15 +149,46 @@ def add_mighty(plant: MultibodyPlant, *, model_name_prefix: str = "") -> ModelIn
     registered with a SceneGraph, the visual and sole collision geometry is
     registered too.
 
+    ``urdf_path`` (the config's ``mighty_urdf``): a URDF file of mighty to
+    load instead of the bundled one, with the same robot, joint, link and
+    frame names (its ``package://simreg_drake_models/`` meshes resolve to
+    the bundled ones).
+
     Raises:
-        ConfigError: ``plant`` is already finalized.
+        ConfigError: ``plant`` is already finalized; ``urdf_path`` does not
+            exist, does not parse, or is not mighty (a joint, body or frame
+            missing).
         ModelFilesNotFoundError: the models folder is missing.
     """
     if plant.is_finalized():
         raise ConfigError("add_mighty needs a MultibodyPlant that is not finalized yet")
     parser = Parser(plant, model_name_prefix) if model_name_prefix else Parser(plant)
     add_mighty_package(parser.package_map())
-    (instance,) = parser.AddModelsFromUrl(MIGHTY_URDF_URL)
+    if not urdf_path:
+        (instance,) = parser.AddModelsFromUrl(MIGHTY_URDF_URL)
+        return instance
+    path = Path(urdf_path)
+    if not path.is_file():
+        raise ConfigError(f"mighty_urdf: no such file: {urdf_path}")
+    try:
+        instances = parser.AddModels(str(path))
+    except Exception as e:  # Drake reports parse errors as RuntimeError with the file and line
+        first = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
+        raise ConfigError(f"mighty_urdf: {urdf_path} does not parse as a robot model: {first}") from None
+    if len(instances) != 1:
+        raise ConfigError(f"mighty_urdf: {urdf_path} must hold one robot, got {len(instances)}")
+    (instance,) = instances
+    name = plant.GetModelInstanceName(instance)
+    if name.split("::")[-1] != MODEL_NAME:
+        raise ConfigError(f"mighty_urdf: {urdf_path} is not mighty: robot name {name!r}, expected {MODEL_NAME!r}")
+    for joint in JOINT_NAMES:
+        if not plant.HasJointNamed(joint, instance):
+            raise ConfigError(f"mighty_urdf: {urdf_path} is not mighty: it has no joint {joint!r}")
+    for frame in (LEFT_SOLE_FRAME, RIGHT_SOLE_FRAME):
+        if not plant.HasFrameNamed(frame, instance):
+            raise ConfigError(f"mighty_urdf: {urdf_path} is not mighty: it has no frame {frame!r}")
+    if not plant.HasBodyNamed(TORSO_BODY, instance):
+        raise ConfigError(f"mighty_urdf: {urdf_path} is not mighty: it has no body {TORSO_BODY!r}")
     return instance
 
 

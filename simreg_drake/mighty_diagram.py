@@ -179,7 +179,7 @@ def build_mighty_replay_diagram(config: WalkConfig, meshcat: Meshcat | None = No
     plant = MultibodyPlant(0.0)
     plant.set_name("mighty")
     plant.RegisterAsSourceForSceneGraph(scene_graph)
-    mighty.add_mighty(plant)
+    mighty.add_mighty(plant, urdf_path=config.mighty_urdf)
     plant.Finalize()
     ik = builder.AddNamedSystem("ik_observer", IkObserver(config, plant=plant))
     systems["ik_observer"] = ik

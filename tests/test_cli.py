@@ -36,6 +36,7 @@ BAD_INPUTS = [
     ("malformed_yaml", "poles_x: [1\n", [], ["bad.yaml"]),
     ("unknown_key", "foo: 1\n", [], ["foo", "unknown"]),
     ("wrong_type", "steps: abc\n", [], ["steps", "integer"]),
+    ("urdf_missing", "mighty_urdf: nope.urdf\n", [], ["mighty_urdf", "no such file"]),
 ]
 
 

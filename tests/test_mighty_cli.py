@@ -76,3 +76,55 @@ def test_mighty_dynamic_walk_writes_measured_columns_and_contact_forces(tmp_path
     shown = [k["value"] for k in clips["/drake/markers/push"][".visible"]]
     assert True in shown and shown[-1] is False  # the push's arrow, shown during the push only
     assert ",push,," in (out / "events.csv").read_text() and summary["pushes"] == [[0.05, 0.5, 0.0, 0.05]]
+
+
+URDFS = {
+    "missing.urdf": None,
+    "broken.urdf": '<robot name="mighty"><link name="a"/>\n',
+    "other.urdf": '<robot name="other"><link name="a"/></robot>\n',
+    "nojoints.urdf": '<robot name="mighty"><link name="body"/></robot>\n',
+}
+
+
+@pytest.mark.parametrize("name, words", [
+    ("missing.urdf", ["--urdf", "no such file"]),
+    ("broken.urdf", ["--urdf", "does not parse"]),
+    ("other.urdf", ["--urdf", "not mighty", "'other'"]),
+    ("nojoints.urdf", ["--urdf", "not mighty", "no joint"]),
+])
+def test_bad_urdf_is_refused_naming_what_is_wrong(name, words, tmp_path, capsys):
+    """--urdf that does not exist, does not parse or is not mighty: exit 2, the reason, no traceback, no output."""
+    from simreg_drake.cli import main
+    for n, text in URDFS.items():
+        if text is not None:
+            (tmp_path / n).write_text(text)
+    code = main(["walk", "--model", "mighty-dynamic", "--urdf", str(tmp_path / name), "--out",
+                 str(tmp_path / "o"), "--duration", "0.1"])
+    err = capsys.readouterr().err
+    assert code == 2, err
+    for w in words:
+        assert w in err, (w, err)
+    assert "Traceback" not in err and not (tmp_path / "o").exists()
+
+
+def test_urdf_needs_a_mighty_model(tmp_path, capsys):
+    """--urdf with the pendulum is refused: the pendulum has no URDF."""
+    from simreg_drake.cli import main
+    assert main(["walk", "--urdf", "x.urdf", "--out", str(tmp_path / "o")]) == 2
+    assert "--urdf" in capsys.readouterr().err
+
+
+def test_a_copy_of_the_bundled_urdf_gives_the_same_standing_pose(tmp_path):
+    """mighty_urdf pointing at a copy of models/mighty.urdf loads the same robot (IK standing pose equal)."""
+    import shutil
+
+    import numpy as np
+
+    from simreg_drake import mighty
+    from simreg_drake.config import mighty_walk_config
+    from simreg_drake.ik_observer import IkObserver
+    copy = tmp_path / "mighty_copy.urdf"
+    shutil.copy(mighty.MODELS_DIR / "mighty.urdf", copy)
+    cfg = mighty_walk_config()
+    ours = IkObserver(cfg.with_overrides(mighty_urdf=str(copy))).initial_positions()
+    np.testing.assert_allclose(ours, IkObserver(cfg).initial_positions(), atol=1e-9)
