@@ -86,18 +86,24 @@ def mighty_stride_limit_m(config: WalkConfig) -> float:
     rear sole is reachable within the joint limits (0.1 mm): the walk
     carries the COM onto the front foot before the rear foot lifts, and
     ``max_foot_lag_m`` keeps the lifted foot from trailing farther.  Cached
-    per (COM height, foot y).
+    per (COM height, foot y, URDF).
     """
     config.validate()
-    key = (float(config.com_height_m), float(config.foot_y_m))
+    key = (float(config.com_height_m), float(config.foot_y_m), config.mighty_urdf)
     if key not in _STRIDE_LIMITS:
         _STRIDE_LIMITS[key] = _stride_limit(config)
     return _STRIDE_LIMITS[key]
 
 
 def validate_mighty_config(config: WalkConfig) -> WalkConfig:
-    """Raises ConfigError when mighty cannot take the config's stride or stand at its COM height."""
+    """Raises ConfigError when mighty cannot take the config's stride or stand at its COM height.
+
+    A ``mighty_urdf`` is parsed first (ConfigError naming it if it does not
+    parse or is not mighty).
+    """
     config.validate()
+    if config.mighty_urdf:
+        mighty.add_mighty(MultibodyPlant(0.0), urdf_path=config.mighty_urdf)
     try:
         limit = mighty_stride_limit_m(config)
     except mighty.StandingPoseError as e:
