@@ -55,11 +55,11 @@ class FootForceDifferenceControl(LeafSystem):
     Discrete state dz (m): z_left - z_right added to the targets (left
     +dz/2, right -dz/2), and the measured normal forces low-passed with
     ``force_filter_s`` (N); dz is updated every ``period_s`` by
-    :func:`force_difference_rate` (explicit Euler) on the filtered forces while both soles are
-    down in the controller's support and carry a load; otherwise dz
-    leaks to 0 with ``swing_leak_s``.  |dz| is bounded by ``max_dz_m``
-    (the bound is reported nowhere: it only keeps a lost contact from
-    winding it up).
+    :func:`force_difference_rate` (explicit Euler) on the filtered forces
+    while both soles are down in the controller's support and carry a
+    load; otherwise dz
+    leaks to 0 with ``swing_leak_s``.  |dz| is held within ``max_dz_m``
+    (anti-windup: a sole that loses contact cannot wind the integrator up).
 
     .. pydrake_system::
 
