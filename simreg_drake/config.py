@@ -351,8 +351,8 @@ def mighty_dynamic_walk_config() -> WalkConfig:
       >= 0.8 (it meets the ground some 12 ms before theta = 1, still
       moving), foot force difference control shares the weight between
       the soles in double support as the desired ZMP asks (the real ZMP
-      lagged the desired one there by 1 - 2 cm, and each double support
-      sped the COM up by 0.05 m/s, twice the pendulum's), and the swinging
+      lagged the desired one there by 3 - 16 mm on average, speeding the
+      COM up), and the swinging
       sole's target is corrected by the stance sole's measured offset
       (the feet landed 0.7 mm short each step, and the offsets added up);
     * the IP observer's pull toward the measured COM is 1.5 rad/s (with
