@@ -34,16 +34,16 @@ def normalized_graphviz(diagram, max_depth: int = 1) -> str:
 
 
 def model_diagrams() -> dict:
-    """Name -> built Diagram of every model the command line offers."""
-    from .config import WalkConfig
+    """Name -> built Diagram of every model the command line offers, in its default configuration."""
+    from .config import WalkConfig, mighty_dynamic_walk_config, mighty_walk_config
     from .diagram import build_walking_diagram
-    from .config import mighty_walk_config
     from .full_body import build_mighty_dynamic_diagram
     from .mighty_diagram import build_mighty_replay_diagram
     return {
         "pendulum": build_walking_diagram(WalkConfig(), with_loggers=False).diagram,
         "mighty": build_mighty_replay_diagram(mighty_walk_config(), with_loggers=False).diagram,
-        "mighty-dynamic": build_mighty_dynamic_diagram(mighty_walk_config(), with_loggers=False).diagram,
+        # What `walk --model mighty-dynamic` runs (feed-forward, stance correction, force difference).
+        "mighty-dynamic": build_mighty_dynamic_diagram(mighty_dynamic_walk_config(), with_loggers=False).diagram,
     }
 
 

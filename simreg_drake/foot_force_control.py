@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from .errors import ConfigError
@@ -27,11 +26,13 @@ def desired_left_share(zmp_xy, left_xy, right_xy) -> float:
     point: 1 at the left sole, 0 at the right one, linear between (the
     lever rule of two point supports), clamped to [0, 1].
     """
-    d = np.asarray(left_xy, dtype=float) - np.asarray(right_xy, dtype=float)
-    n2 = float(d @ d)
+    # Plain floats: this runs every control tick of every double support.
+    rx, ry = float(right_xy[0]), float(right_xy[1])
+    dx, dy = float(left_xy[0]) - rx, float(left_xy[1]) - ry
+    n2 = dx * dx + dy * dy
     if not n2 > 0.0:
         return 0.5
-    s = float((np.asarray(zmp_xy, dtype=float) - np.asarray(right_xy, dtype=float)) @ d) / n2
+    s = ((float(zmp_xy[0]) - rx) * dx + (float(zmp_xy[1]) - ry) * dy) / n2
     return min(max(s, 0.0), 1.0)
 
 

@@ -440,7 +440,9 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
     torso = plant.GetBodyByName(mighty.TORSO_BODY)
     push = builder.AddNamedSystem("push_force", PushSpatialForce(torso.index(), torso.default_com(), pushes))
     builder.Connect(push.spatial_forces_output, plant.get_applied_spatial_force_input_port())
-    sole_frames = [plant.GetFrameByName(mighty.SOLE_FRAMES[side], instance) for side in ("left", "right")]
+    # The soles' positions cost two poses a tick: measured only for the stance correction that reads them.
+    sole_frames = ([plant.GetFrameByName(mighty.SOLE_FRAMES[side], instance) for side in ("left", "right")]
+                   if fb.stance_feedback else None)
     estimator = builder.AddNamedSystem("com_estimator", ComEstimator(plant, [instance], sole_frames))
     builder.Connect(plant.get_state_output_port(instance), estimator.plant_state_input)
     feet_bodies = {side: [plant.GetFrameByName(mighty.SOLE_FRAMES[side]).body(),
@@ -473,27 +475,25 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
     systems["ik_observer"] = ik
     builder.Connect(roles["desired_com"], ik.desired_com_input)
     feet_port = roles["foot_positions"]
-    if fb.stance_feedback:  # beyond the paper (stance_feedback)
-        stance = builder.AddNamedSystem("stance_feedback", StanceFootFeedback())
-        systems["stance_feedback"] = stance
-        builder.Connect(feet_port, stance.foot_positions_input)
+    # Beyond the paper, between the controller's feet and the IK: the stance correction, then the
+    # force difference (each only if configured).
+    ik_feet_port = feet_port
+    if fb.stance_feedback:
+        stance = systems["stance_feedback"] = builder.AddNamedSystem("stance_feedback", StanceFootFeedback())
+        builder.Connect(ik_feet_port, stance.foot_positions_input)
         builder.Connect(estimator.sole_positions_output, stance.sole_positions_input)
         builder.Connect(roles["support"], stance.support_input)
         ik_feet_port = stance.foot_positions_output
-    else:
-        ik_feet_port = feet_port
-    if fb.force_difference_gain_m_per_ns > 0.0:  # beyond the paper (foot_force_control)
-        ffd = builder.AddNamedSystem("foot_force_control", FootForceDifferenceControl(
+    if fb.force_difference_gain_m_per_ns > 0.0:
+        ffd = systems["foot_force_control"] = builder.AddNamedSystem("foot_force_control", FootForceDifferenceControl(
             config.control_period_s, fb.force_difference_gain_m_per_ns, fb.force_difference_leak_s,
             force_filter_s=fb.force_difference_filter_s))
-        systems["foot_force_control"] = ffd
         builder.Connect(ik_feet_port, ffd.foot_positions_input)
         builder.Connect(roles["support"], ffd.support_input)
         builder.Connect(systems["zmp_saturator"].desired_zmp_output, ffd.desired_zmp_input)
         builder.Connect(sensor.foot_normal_forces_output, ffd.foot_normal_forces_input)
-        builder.Connect(ffd.foot_positions_output, ik.foot_positions_input)
-    else:
-        builder.Connect(ik_feet_port, ik.foot_positions_input)
+        ik_feet_port = ffd.foot_positions_output
+    builder.Connect(ik_feet_port, ik.foot_positions_input)
     builder.Connect(roles["support"], ik.support_input)
     if feedforward is not None:
         systems["feedforward"] = feedforward

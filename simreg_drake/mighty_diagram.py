@@ -98,12 +98,10 @@ def mighty_stride_limit_m(config: WalkConfig) -> float:
 def validate_mighty_config(config: WalkConfig) -> WalkConfig:
     """Raises ConfigError when mighty cannot take the config's stride or stand at its COM height.
 
-    A ``mighty_urdf`` is parsed first (ConfigError naming it if it does not
-    parse or is not mighty).
+    The stride limit of a new ``mighty_urdf`` parses it (ConfigError naming
+    it if it does not parse or is not mighty).
     """
     config.validate()
-    if config.mighty_urdf:
-        mighty.add_mighty(MultibodyPlant(0.0), urdf_path=config.mighty_urdf)
     try:
         limit = mighty_stride_limit_m(config)
     except mighty.StandingPoseError as e:
