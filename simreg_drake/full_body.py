@@ -70,7 +70,7 @@ from .errors import ConfigError
 from .ik_observer import IkObserver, make_mighty_plant
 from .kernels import project_edges, sole_edges
 from .markers import PushArrow, WalkMarkers, connect_walk_markers
-from .mighty_diagram import IK_LOGGED_PORTS, set_replay_camera, validate_mighty_config
+from .mighty_diagram import set_replay_camera, validate_mighty_config
 from .push import PushSpatialForce, validate_pushes
 from .walk import WalkResult, add_push_events, simulate_walking
 
@@ -79,6 +79,9 @@ FULL_BODY_LOGGED_PORTS = (
     ("measured_zmp", "contact_zmp", "measured_zmp"),
     ("foot_normal_forces", "contact_zmp", "foot_normal_forces"),
     ("com_position", "com_estimator", "com_position"),
+    # The IK's residuals of the pose it gave at each tick, from its state: logging its com_error
+    # after the update would solve the IK a second time every tick (for the next warm start).
+    ("ik_applied_error", "ik_observer", "applied_error"),
 )
 
 
@@ -125,11 +128,19 @@ def add_mighty_dynamic_plant(builder: DiagramBuilder, config: WalkConfig):
     ``full_body.time_step_s``, SAP, point contact on the sole corner spheres
     (:func:`add_ground_and_sole_contacts`), PD-controlled actuators
     (``full_body.kp_nm_per_rad`` / ``kd_nms_per_rad``).
+
+    Output ports not sampled (``use_sampled_output_ports=False``): the
+    plant steps in the same discrete update as the controller, so every
+    block of a tick reads the same measured state x_k.  Sampled, the plant
+    stepped first (an unrestricted update) and the controller's update
+    then read x_k+1, so the IK solved twice a tick (once for the servos
+    from x_k, once for its own state from x_k+1); the contact results are
+    now those of the step being taken (computed once, shared with it).
     """
     fb = config.full_body
     plant, scene_graph = AddMultibodyPlant(
         MultibodyPlantConfig(time_step=fb.time_step_s, discrete_contact_approximation="sap",
-                             contact_model="point"), builder)
+                             contact_model="point", use_sampled_output_ports=False), builder)
     instance = mighty.add_mighty(plant, urdf_path=config.mighty_urdf)
     sole_bodies = add_ground_and_sole_contacts(plant, config)
     for i in range(plant.num_actuators()):
@@ -542,7 +553,7 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
     # The measured COM state comes from the estimator here, not from a pendulum.
     ports = [(n, systems["com_estimator" if s == "plant" else s], p)
              for n, s, p in (LOGGED_PORTS if controller == "simreg" else ZMP_PREVIEW_LOGGED_PORTS)
-             + IK_LOGGED_PORTS + FULL_BODY_LOGGED_PORTS]
+             + FULL_BODY_LOGGED_PORTS]
     ports.append(("plant_state", plant, plant.get_state_output_port(instance)))
     ports.append(("net_actuation", plant, plant.get_net_actuation_output_port(instance)))
     for log_name, sys, port in (ports if with_loggers else ()):
@@ -681,8 +692,8 @@ def simulate_mighty_dynamic(walking: FullBodyDiagram, duration_s: float, progres
     result = FullBodyWalkResult(
         **fields, measured_zmp=data["measured_zmp"], com_position=data["com_position"],
         torso_z=data["plant_state"][:, 6], torque_fraction=data["net_actuation"] / limits,
-        desired_com=data["desired_com_state"][:, 0:2], ik_com_error=data["com_error"][:, 0],
-        ik_foot_error=data["foot_error"][:, 0], landing_errors_m=landing,
+        desired_com=data["desired_com_state"][:, 0:2], ik_com_error=data["ik_applied_error"][:, 0],
+        ik_foot_error=data["ik_applied_error"][:, 1], landing_errors_m=landing,
         standing_torso_height_m=walking.standing_torso_height_m, fall_reason=reason["text"],
         min_body_height_m=_min_body_height(plant, walking.model_instance, data["plant_state"], base.t))
     add_push_events(result, push.pushes(push.GetMyContextFromRoot(context)))

@@ -60,7 +60,9 @@ class StanceFootFeedback(LeafSystem):
         self.foot_positions_input = self.DeclareVectorInputPort("foot_positions", 6)
         self.sole_positions_input = self.DeclareVectorInputPort("sole_positions", 6)
         self.support_input = self.DeclareVectorInputPort("support", SUPPORT_SIZE)
-        self.foot_positions_output = self.DeclareVectorOutputPort("foot_positions", 6, self._calc)
+        # Inputs only (the default would add time: recomputed, and the IK after it, whenever time moves).
+        self.foot_positions_output = self.DeclareVectorOutputPort(
+            "foot_positions", 6, self._calc, prerequisites_of_calc={self.all_input_ports_ticket()})
 
     def _calc(self, context, output):
         output.SetFromVector(stance_from_measurement(self.foot_positions_input.Eval(context),
