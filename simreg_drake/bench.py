@@ -29,6 +29,7 @@ import numpy as np
 
 from . import gait_state as gs
 from .config import WalkConfig
+from .errors import ConfigError
 from .kernels import (
     inside_edges,
     iota,
@@ -261,6 +262,75 @@ def time_walks(config: WalkConfig, duration_s: float, repeats: int) -> dict:
             "events": (len(r.events), len(b.events)), "fell": (r.fell, b.fell)}
 
 
+def time_floor(config: WalkConfig, duration_s: float, repeats: int) -> dict:
+    """:func:`framework_floor` with as many blocks as the walking Diagram has Python LeafSystems.
+
+    Each repetition also times :func:`bare_walk`, for the floor's ratio to the limit.
+    """
+    from .diagram import build_walking_diagram
+    n = len(python_leaf_systems(build_walking_diagram(config, with_loggers=False).diagram))
+    floor, ratio = [], []
+    for _ in range(repeats):
+        f = framework_floor(n, duration_s, config.control_period_s)
+        floor.append(f)
+        ratio.append(f / bare_walk(config, duration_s).wall_time)
+    return {"blocks": n, "floor": floor, "ratio": ratio}
+
+
+def python_leaf_systems(system) -> list:
+    """The leaf systems written in Python inside ``system`` (a Diagram), recursively: the Fig. 8 blocks."""
+    from pydrake.systems.framework import Diagram
+    found = []
+    for sub in system.GetSystems():
+        if isinstance(sub, Diagram):
+            found += python_leaf_systems(sub)
+        elif not type(sub).__module__.startswith("pydrake"):
+            found.append(sub)
+    return found
+
+
+def framework_floor(n_blocks: int, duration_s: float, period_s: float = 0.001) -> float:
+    """Wall time (s) of ``n_blocks`` Python LeafSystems that do nothing, simulated ``duration_s`` s.
+
+    The floor of a Diagram with one Python LeafSystem per block: each block
+    has a periodic discrete update every ``period_s`` that reads its input
+    (the previous block's output, a 4-vector of its discrete state) and
+    changes nothing, so a tick costs ``n_blocks`` updates and ``n_blocks -
+    1`` output calcs, each a crossing from Drake's C++ into Python, and
+    no arithmetic.  The walking Diagram crosses about as often a tick
+    (the fall monitor and the polygon cache besides).
+    """
+    from pydrake.systems.analysis import Simulator
+    from pydrake.systems.framework import DiagramBuilder, LeafSystem
+
+    class _Empty(LeafSystem):
+        def __init__(self, with_input):
+            super().__init__()
+            self._x = self.DeclareDiscreteState(4)
+            self.u = self.DeclareVectorInputPort("u", 4) if with_input else None
+            self.DeclareVectorOutputPort("y", 4, self._calc, prerequisites_of_calc={self.xd_ticket()})
+            self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
+
+        def _calc(self, context, output):
+            output.SetFromVector(context.get_discrete_state(self._x).get_value())
+
+        def _update(self, context, discrete_state):
+            if self.u is not None:
+                self.u.Eval(context)
+
+    if isinstance(n_blocks, bool) or not isinstance(n_blocks, int) or n_blocks < 1:
+        raise ConfigError(f"framework_floor n_blocks: must be an integer >= 1, got {n_blocks!r}")
+    builder = DiagramBuilder()
+    blocks = [builder.AddSystem(_Empty(i > 0)) for i in range(n_blocks)]
+    for a, b in zip(blocks, blocks[1:]):
+        builder.Connect(a.get_output_port(), b.get_input_port())
+    simulator = Simulator(builder.Build())
+    simulator.Initialize()
+    t0 = time.perf_counter()
+    simulator.AdvanceTo(duration_s)
+    return time.perf_counter() - t0
+
+
 def controller_tick_cost(config: WalkConfig, sample_times=None, iterations: int = 200) -> dict:
     """Cost (s) of one 1 kHz tick of all the controller systems together, the plant excluded.
 
@@ -409,15 +479,23 @@ def time_full_body(repeats: int, stand_s: float = 3.0, walk_s: float = 1.6) -> d
     times are the simulator loops (``wall_time``); the plant's share is
     :func:`plant_alone` over the standing run's loop (the rest is the
     controller's Python systems, the IK, the sensors and the loggers).
+    ``floor_rtf``: the real-time factor of the plant alone plus
+    :func:`framework_floor` with as many empty blocks as the full-body
+    Diagram has Python LeafSystems (``floor_blocks``), the best a Diagram
+    of this shape could do with free arithmetic.
     """
     import dataclasses
     import warnings
 
     from .config import mighty_dynamic_walk_config
-    from .full_body import run_mighty_dynamic_walk
+    from .full_body import build_mighty_dynamic_diagram, run_mighty_dynamic_walk
     base = mighty_dynamic_walk_config()
     stand_cfg = dataclasses.replace(base, steps=0).validate()
-    out = {"stand_rtf": [], "walk_rtf": [], "plant_share": [], "plant_rtf": [], "walk_steps": []}
+    out = {"stand_rtf": [], "walk_rtf": [], "plant_share": [], "plant_rtf": [], "walk_steps": [],
+           "floor_rtf": []}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        out["floor_blocks"] = len(python_leaf_systems(build_mighty_dynamic_diagram(base, with_loggers=False).diagram))
     for _ in range(repeats):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
@@ -429,6 +507,8 @@ def time_full_body(repeats: int, stand_s: float = 3.0, walk_s: float = 1.6) -> d
         out["plant_rtf"].append(stand_s / plant)
         out["plant_share"].append(plant / stand.wall_time)
         out["walk_steps"].append((walk.summary()["steps"], walk.fell))
+        out["floor_rtf"].append(stand_s / (plant + framework_floor(out["floor_blocks"], stand_s,
+                                                                   base.control_period_s)))
     return out
 
 
@@ -481,6 +561,9 @@ def run_bench(repeats: int = 5, walk_duration_s: float = 10.0, scaling=(10.0, 20
     rows.append(BenchRow(f"walk {d}: bare Python loop (the limit)", walks["bare"], "s"))
     rows.append(BenchRow("  ratio Diagram / bare loop", walks["ratio"], "x", target="<= 3"))
     rows.append(BenchRow(f"walk {d}: run_walk total (build + loop + logs)", walks["total"], "s"))
+    floor = time_floor(cfg, walk_duration_s, repeats)
+    rows.append(BenchRow(f"floor: {floor['blocks']} empty Python blocks at 1 kHz, {d}", floor["floor"], "s"))
+    rows.append(BenchRow("  ratio floor / bare loop", floor["ratio"], "x"))
     tick = controller_tick_cost(cfg, iterations=tick_iterations) if tick_iterations else None
     if tick:
         rows.append(BenchRow("controller tick, all states", tick["per_stop"], "us", 1e6, "<= 150 us"))
@@ -509,6 +592,8 @@ def run_bench(repeats: int = 5, walk_duration_s: float = 10.0, scaling=(10.0, 20
         rows.append(BenchRow("  plant share of the standing run's wall time", body["plant_share"], "%", 100.0))
         rows.append(BenchRow("  the rest (Python systems, IK, sensors, loggers)",
                              [1.0 - v for v in body["plant_share"]], "%", 100.0))
+        rows.append(BenchRow(f"  floor: plant alone + {body['floor_blocks']} empty Python blocks, real-time factor",
+                             body["floor_rtf"], "x"))
 
     table = [["figure", "median", "min - max", "unit", "target"]] + [r.cells() for r in rows]
     widths = [max(len(row[i]) for row in table) for i in range(5)]
@@ -522,6 +607,9 @@ def run_bench(repeats: int = 5, walk_duration_s: float = 10.0, scaling=(10.0, 20
           f"RK3, fall monitor, 9 loggers); the bare loop (simreg_drake.bench.bare_walk) runs the same control "
           f"law at the same 1 kHz tick in plain Python floats, integrating the pendulum and the foot filters "
           f"exactly; both logged the same signals and found {ev_d} / {ev_b} lift-offs and touchdowns.", file=out)
+    print(f"floor: simreg_drake.bench.framework_floor, {floor['blocks']} Python LeafSystems (as many as the walking "
+          f"Diagram has) that only read their input in a 1 kHz update: what one Python LeafSystem per block "
+          f"costs before any arithmetic; the Diagram's ratio cannot go below the floor's.", file=out)
     if tick:
         print("controller tick: at each of the stops of the walk, caches invalidated, then "
               "EvalUniquePeriodicDiscreteUpdate of the regulator, the gait transition and the target hold "

@@ -8,8 +8,10 @@ import io
 import numpy as np
 import pytest
 
-from simreg_drake.bench import bare_walk, controller_tick_cost, run_bench
+from simreg_drake.bench import bare_walk, controller_tick_cost, framework_floor, python_leaf_systems, run_bench
 from simreg_drake.config import WalkConfig
+from simreg_drake.diagram import build_walking_diagram
+from simreg_drake.errors import ConfigError
 from simreg_drake.walk import run_walk
 
 TICK = WalkConfig().control_period_s
@@ -57,6 +59,22 @@ def test_run_bench_prints_the_table():
     text = out.getvalue()
     for needle in ("simulator loop alone", "bare Python loop", "ratio Diagram / bare loop", "controller tick",
                    "walking 0.4 s", "diagram build", "min - max", "EvalUniquePeriodicDiscreteUpdate",
-                   "full body (mighty-dynamic): standing 0.2 s", "plant share", "MultibodyPlant alone"):
+                   "full body (mighty-dynamic): standing 0.2 s", "plant share", "MultibodyPlant alone",
+                   "empty Python blocks", "ratio floor / bare loop", "plant alone + "):
         assert needle in text, needle
     assert all(len(r.values) >= 1 for r in rows)
+
+
+def test_python_leaf_systems_are_the_fig8_blocks():
+    """The floor counts the Python blocks of the walking Diagram, C++ systems (loggers, hold) left out."""
+    names = {s.get_name() for s in python_leaf_systems(build_walking_diagram(WalkConfig().validate()).diagram)}
+    assert {"simulated_regulator", "zmp_saturator", "gait_transition", "foot_planner", "swing_foot"} <= names
+    assert not any(n.startswith("log_") or n == "foot_target_hold" for n in names)
+
+
+def test_framework_floor_runs_its_empty_blocks():
+    """The floor simulates a chain of empty blocks (a positive wall time) and refuses a bad block count."""
+    assert framework_floor(3, 0.05) > 0.0
+    for bad in (0, -1, 2.5, True):
+        with pytest.raises(ConfigError, match="n_blocks"):
+            framework_floor(bad, 0.05)
