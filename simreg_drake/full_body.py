@@ -79,9 +79,9 @@ FULL_BODY_LOGGED_PORTS = (
     ("measured_zmp", "contact_zmp", "measured_zmp"),
     ("foot_normal_forces", "contact_zmp", "foot_normal_forces"),
     ("com_position", "com_estimator", "com_position"),
-    # The IK's residuals of the pose it gave at each tick, from its state: logging its com_error
-    # after the update would solve the IK a second time every tick (for the next warm start).
-    ("ik_applied_error", "ik_observer", "applied_error"),
+    # The IK's residuals (its pose is not logged: the plant state is).
+    ("com_error", "ik_observer", "com_error"),
+    ("foot_error", "ik_observer", "foot_error"),
 )
 
 
@@ -692,8 +692,8 @@ def simulate_mighty_dynamic(walking: FullBodyDiagram, duration_s: float, progres
     result = FullBodyWalkResult(
         **fields, measured_zmp=data["measured_zmp"], com_position=data["com_position"],
         torso_z=data["plant_state"][:, 6], torque_fraction=data["net_actuation"] / limits,
-        desired_com=data["desired_com_state"][:, 0:2], ik_com_error=data["ik_applied_error"][:, 0],
-        ik_foot_error=data["ik_applied_error"][:, 1], landing_errors_m=landing,
+        desired_com=data["desired_com_state"][:, 0:2], ik_com_error=data["com_error"][:, 0],
+        ik_foot_error=data["foot_error"][:, 0], landing_errors_m=landing,
         standing_torso_height_m=walking.standing_torso_height_m, fall_reason=reason["text"],
         min_body_height_m=_min_body_height(plant, walking.model_instance, data["plant_state"], base.t))
     add_push_events(result, push.pushes(push.GetMyContextFromRoot(context)))

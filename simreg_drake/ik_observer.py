@@ -97,11 +97,6 @@ class IkObserver(LeafSystem):
     * ``com_error`` (1, m): |desired COM - COM(q)| of that q.
     * ``foot_error`` (1, m): the larger |desired - actual| of the two sole
       positions of that q.
-    * ``applied_error`` (2, m): [com_error, foot_error] of the solution the
-      last discrete update stored (the pose given downstream at that tick),
-      read from the discrete state.  For loggers: sampled after the update
-      it costs nothing, where ``com_error`` there would solve the IK again
-      for the updated warm start.
 
     **Algorithm.**  The discrete state q is the IK solution of the last
     control tick; a periodic discrete update every ``config.control_period_s``
@@ -154,7 +149,6 @@ class IkObserver(LeafSystem):
         - mighty_positions
         - com_error
         - foot_error
-        - applied_error
     """
 
     def __init__(self, config: WalkConfig, *, plant: MultibodyPlant | None = None,
@@ -222,9 +216,8 @@ class IkObserver(LeafSystem):
         self._q_index = self.DeclareDiscreteState(BasicVector(q0))
         # The solution of the tick before: with q it extrapolates the warm start.
         self._q_prev_index = self.DeclareDiscreteState(BasicVector(q0))
-        # [unreachable now (0/1), worst residual of the episode (m), episode start (s),
-        #  COM error (m), sole error (m) of the stored solution]
-        self._status_index = self.DeclareDiscreteState(BasicVector(np.zeros(5)))
+        # [unreachable now (0/1), worst residual of the episode (m), episode start (s)]
+        self._status_index = self.DeclareDiscreteState(BasicVector([0.0, 0.0, 0.0]))
         self._solution_size = self._nq + 3
         self._solution_cache = self.DeclareCacheEntry(
             "ik_solution",
@@ -238,8 +231,6 @@ class IkObserver(LeafSystem):
             "com_error", 1, self._calc_com_error, prerequisites_of_calc=deps)
         self.foot_error_output = self.DeclareVectorOutputPort(
             "foot_error", 1, self._calc_foot_error, prerequisites_of_calc=deps)
-        self.applied_error_output = self.DeclareVectorOutputPort(
-            "applied_error", 2, self._calc_applied_error, prerequisites_of_calc={self.xd_ticket()})
         self.DeclarePeriodicDiscreteUpdateEvent(config.control_period_s, 0.0, self._update)
 
     # ----------------------------------------------------------------- public
@@ -425,9 +416,6 @@ class IkObserver(LeafSystem):
     def _calc_foot_error(self, context, output):
         output.SetAtIndex(0, self._solution(context)[self._nq + 1])
 
-    def _calc_applied_error(self, context, output):
-        output.SetFromVector(context.get_discrete_state(self._status_index).get_value()[3:5])
-
     def _update(self, context, discrete_state):
         sol = self._solution(context)
         com_err, foot_err, ori_err = (float(x) for x in sol[self._nq:])
@@ -454,5 +442,4 @@ class IkObserver(LeafSystem):
                 _LOG.info("IkObserver '%s': targets reachable again at t = %.3f s after %.3f s; "
                           "worst residual %.1f mm", self.get_name(), t, t - status[2], 1e3 * status[1])
             status = (0.0, 0.0, 0.0)
-        discrete_state.get_mutable_vector(self._status_index).SetFromVector(
-            [status[0], status[1], status[2], com_err, foot_err])
+        discrete_state.get_mutable_vector(self._status_index).SetFromVector(status)

@@ -304,3 +304,24 @@ def test_zmp_preview_baseline_drives_the_full_body_on_the_simreg_schedule():
     assert kinds[0][:2] == ("liftoff", "right") and abs(kinds[0][2] - 0.224) <= 2e-3
     assert kinds[1][:2] == ("touchdown", "right") and abs(kinds[1][2] - 0.798) <= 2e-3
     assert max(r.landing_errors_m) < 0.01
+
+
+def test_dynamic_diagram_solves_the_ik_once_a_tick(monkeypatch):
+    """The plant and the controller update from the same state, so the IK's solution is computed once a tick."""
+    from simreg_drake.full_body import build_mighty_dynamic_diagram
+    from simreg_drake.ik_observer import IkObserver
+    solves = []
+    original = IkObserver._calc_solution
+
+    def counting(self, context, value):
+        solves.append(context.get_time())
+        original(self, context, value)
+    monkeypatch.setattr(IkObserver, "_calc_solution", counting)  # before the cache binds it
+    walking = build_mighty_dynamic_diagram(mighty_dynamic_walk_config())
+    simulator = Simulator(walking.diagram)
+    walking.initialize(simulator.get_mutable_context())
+    simulator.Initialize()
+    solves.clear()
+    ticks = 50
+    simulator.AdvanceTo(ticks * walking.config.control_period_s)
+    assert len(solves) == ticks

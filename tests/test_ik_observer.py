@@ -86,28 +86,11 @@ def test_ports(ik):
     assert ik.GetInputPort("desired_com").size() == 3
     assert ik.GetInputPort("foot_positions").size() == 6
     assert ik.GetInputPort("support").size() == 6
-    assert ik.num_output_ports() == 4
+    assert ik.num_output_ports() == 3
     assert ik.GetOutputPort("mighty_positions").size() == 27
     assert ik.GetOutputPort("com_error").size() == 1
     assert ik.GetOutputPort("foot_error").size() == 1
-    assert ik.GetOutputPort("applied_error").size() == 2
     assert ik.plant.num_positions() == 27 and ik.plant.num_velocities() == 26
-
-
-def test_applied_error_is_the_stored_solutions_residual(ik):
-    """applied_error reads the residuals the last update stored, not a fresh solve, and only from the state."""
-    far = [0.0, 0.0, H + 0.2]  # out of reach: a residual of about 0.1 m
-    ctx = fixed_context(ik, far, STANDING_FEET)
-    assert np.array_equal(ik.GetOutputPort("applied_error").Eval(ctx), [0.0, 0.0])  # no update yet
-    assert not ik.HasDirectFeedthrough(ik.desired_com_input.get_index(), ik.applied_error_output.get_index())
-    with pytest.warns(IkUnreachableWarning):
-        advance(ik, ctx, 1)
-    advance(ik, ctx, 5)  # the same episode: no second warning
-    applied = ik.GetOutputPort("applied_error").Eval(ctx)
-    com, feet_l, feet_r = ik.forward_kinematics(stored_q(ik, ctx))
-    assert applied[0] == pytest.approx(np.linalg.norm(com - far), abs=1e-9) and applied[0] > 0.05
-    assert applied[1] == pytest.approx(max(np.linalg.norm(feet_l - STANDING_FEET[0:3]),
-                                           np.linalg.norm(feet_r - STANDING_FEET[3:6])), abs=1e-9)
 
 
 def test_initial_state_is_the_standing_pose(ik, fk_plant):
