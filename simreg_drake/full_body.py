@@ -70,7 +70,7 @@ from .errors import ConfigError
 from .ik_observer import IkObserver, make_mighty_plant
 from .kernels import project_edges, sole_edges
 from .markers import PushArrow, WalkMarkers, connect_walk_markers
-from .mighty_diagram import set_replay_camera, validate_mighty_config
+from .mighty_diagram import IK_RESIDUAL_LOGGED_PORTS, set_replay_camera, validate_mighty_config
 from .push import PushSpatialForce, validate_pushes
 from .walk import WalkResult, add_push_events, simulate_walking
 
@@ -79,9 +79,6 @@ FULL_BODY_LOGGED_PORTS = (
     ("measured_zmp", "contact_zmp", "measured_zmp"),
     ("foot_normal_forces", "contact_zmp", "foot_normal_forces"),
     ("com_position", "com_estimator", "com_position"),
-    # The IK's residuals (its pose is not logged: the plant state is).
-    ("com_error", "ik_observer", "com_error"),
-    ("foot_error", "ik_observer", "foot_error"),
 )
 
 
@@ -553,7 +550,7 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
     # The measured COM state comes from the estimator here, not from a pendulum.
     ports = [(n, systems["com_estimator" if s == "plant" else s], p)
              for n, s, p in (LOGGED_PORTS if controller == "simreg" else ZMP_PREVIEW_LOGGED_PORTS)
-             + FULL_BODY_LOGGED_PORTS]
+             + FULL_BODY_LOGGED_PORTS + IK_RESIDUAL_LOGGED_PORTS]  # the IK's pose: the plant state
     ports.append(("plant_state", plant, plant.get_state_output_port(instance)))
     ports.append(("net_actuation", plant, plant.get_net_actuation_output_port(instance)))
     for log_name, sys, port in (ports if with_loggers else ()):

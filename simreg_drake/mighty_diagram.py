@@ -27,12 +27,13 @@ from .markers import WalkMarkers, connect_walk_markers
 from .pendulum_plant import InvertedPendulumPlant
 from .walk import WalkResult, simulate_walking
 
-#: The IK ports logged every control tick besides :data:`~simreg_drake.diagram.LOGGED_PORTS`.
-IK_LOGGED_PORTS = (
-    ("mighty_positions", "ik_observer", "mighty_positions"),
+IK_RESIDUAL_LOGGED_PORTS = (
     ("com_error", "ik_observer", "com_error"),
     ("foot_error", "ik_observer", "foot_error"),
 )
+"""The IK's residuals (m), logged by the replay and by the full body (whose pose the plant state gives)."""
+IK_LOGGED_PORTS = (("mighty_positions", "ik_observer", "mighty_positions"),) + IK_RESIDUAL_LOGGED_PORTS
+"""The IK ports the replay logs every control tick besides :data:`~simreg_drake.diagram.LOGGED_PORTS`."""
 
 REACH_TOLERANCE_M = 1e-4
 """Residual under which :func:`mighty_stride_limit_m` counts a pose as reached."""
