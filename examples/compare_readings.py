@@ -11,7 +11,7 @@ first lift-off / touchdown times (s).
 import argparse
 
 from simreg_drake.config import WalkConfig
-from simreg_drake.walk import run_walk
+from simreg_drake.models.pendulum import run_walk
 
 
 def main():

@@ -8,15 +8,13 @@ server and no network needed.
 
 import sys
 
-from pydrake.geometry import Meshcat
-
-from simreg_drake.config import mighty_walk_config
-from simreg_drake.mighty_diagram import run_mighty_walk, save_recording
+from simreg_drake.models.mighty_replay import mighty_walk_config, run_mighty_walk
+from simreg_drake.viz.recording import make_meshcat, save_recording
 
 
 def main():
     out = sys.argv[1] if len(sys.argv) > 1 else "mighty_walk.html"
-    meshcat = Meshcat()
+    meshcat = make_meshcat()  # recording only: no need to announce the server
     result = run_mighty_walk(mighty_walk_config(), 8.0, meshcat=meshcat, record=True)
     path = save_recording(meshcat, out)
     s = result.summary()

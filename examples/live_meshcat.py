@@ -10,8 +10,7 @@ import sys
 
 from pydrake.geometry import Meshcat
 
-from simreg_drake.config import mighty_walk_config
-from simreg_drake.mighty_diagram import run_mighty_walk
+from simreg_drake.models.mighty_replay import mighty_walk_config, run_mighty_walk
 
 
 def main():

@@ -35,9 +35,9 @@ import tracemalloc
 
 import numpy as np
 
-from simreg_drake import gait_state as gs
+from simreg_drake.core.gait import SETTLED, GaitState
 from simreg_drake.config import WalkConfig
-from simreg_drake.walk import run_walk
+from simreg_drake.models.pendulum import run_walk
 
 LIMIT_M = 0.005
 
@@ -59,7 +59,7 @@ def check_run(r) -> dict:
     arrays = (r.com_state, r.simulated_zmp, r.desired_zmp, r.foot_targets, r.foot_positions, r.gait_state,
               r.support, r.reference_com)
     finite = all(bool(np.all(np.isfinite(a))) for a in arrays)
-    settled = np.flatnonzero(r.gait_state[:, gs.STAGE] == gs.SETTLED)
+    settled = np.flatnonzero(np.array([GaitState(*g).stage for g in r.gait_state.tolist()]) == SETTLED)
     drift = offset = math.nan
     standing_s = 0.0
     if len(settled):
@@ -90,8 +90,7 @@ def main():
         import dataclasses
         import warnings
 
-        from simreg_drake.config import mighty_dynamic_walk_config
-        from simreg_drake.full_body import run_mighty_dynamic_walk
+        from simreg_drake.models.mighty_dynamic import mighty_dynamic_walk_config, run_mighty_dynamic_walk
         warnings.simplefilter("ignore")  # the IK's reach warnings; the checks below decide
         if args.cycle_duration == 10.0:
             args.cycle_duration = 7.5

@@ -11,15 +11,16 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
 from simreg_drake.config import WalkConfig
-from simreg_drake.diagram import add_walking_controller
-from simreg_drake.pendulum_plant import InvertedPendulumPlant
-from simreg_drake.walk import extract_events
+from simreg_drake.models.controller import add_walking_controller
+from simreg_drake.plants.pendulum import InvertedPendulumPlant
+from simreg_drake.sim.run import extract_events
 
 
 def main():
     config = WalkConfig(stride_m=0.2, steps=4).validate()
     builder = DiagramBuilder()
-    plant = builder.AddNamedSystem("plant", InvertedPendulumPlant(config))
+    plant = builder.AddNamedSystem("plant", InvertedPendulumPlant(
+        gravity_mps2=config.gravity_mps2, com_height_m=config.com_height_m, mass_kg=config.mass_kg))
     blocks = add_walking_controller(builder, config, plant.com_state_output, plant.zmp_input)
     # Any port can be logged; here the gait state (for the events) and the COM.
     gait_log = LogVectorOutput(blocks["gait_transition"].gait_state_output, builder, config.control_period_s)
@@ -29,7 +30,8 @@ def main():
     simulator = Simulator(diagram)
     context = simulator.get_mutable_context()
     # The foot filters start at 0; put them at rest on the initial feet.
-    feet = [0.0, config.foot_y_m, 0.0, -config.foot_y_m]
+    (lx, ly), (rx, ry) = config.initial_feet
+    feet = [lx, ly, rx, ry]
     blocks["foot_filter"].set_steady_output(blocks["foot_filter"].GetMyMutableContextFromRoot(context), feet)
     blocks["foot_target_hold"].GetMyMutableContextFromRoot(context).SetDiscreteState(feet)
     simulator.get_mutable_integrator().set_maximum_step_size(config.control_period_s)

@@ -10,6 +10,7 @@ World frame: x forward, y to the left, z up, ground at z = 0.
 """
 
 
+import copy
 import dataclasses
 import math
 from dataclasses import dataclass, field
@@ -18,15 +19,17 @@ from pathlib import Path
 import yaml
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 
+from .core.foot_location import FootLocationParams
+from .core.polygon import Sole
+from .core.swing import SWING_PROFILES
 from .errors import ConfigError
 
 #: ``reading`` values.  ``literal`` is the paper as printed (lateral reference on
 #: the pivot foot, jumping at touchdown; after the last step the reference goes
 #: straight to the feet midpoint).  ``modified`` is the smallest change that
-#: walks at every stride from 0.1 to 0.3 m (see README, "Readings").
+#: walks at every stride from 0.1 to 0.3 m (docs/paper.md, "Readings").
 READINGS = ("modified", "literal")
 FEET = ("left", "right")
-SWING_PROFILES = ("ellipse", "box")
 
 
 @dataclass
@@ -168,7 +171,7 @@ class WalkConfig:
     foot_max_speed_mps: float = 0.0
     """Beyond the paper: with this and ``foot_max_accel_mps2`` > 0 the foot
     targets are followed by a speed- and acceleration-bounded trajectory
-    (:mod:`~simreg_drake.foot_trajectory`) instead of the 1/(tau s + 1)^2
+    (:mod:`~simreg_drake.extensions.bounded_swing`) instead of the 1/(tau s + 1)^2
     filter, whose response to a stride-long jump of the target starts at
     stride / tau^2 (250 m/s^2) -- more than a real leg can do, and a
     swinging leg that fast moves the real ZMP by decimetres.  0 disables
@@ -217,6 +220,27 @@ class WalkConfig:
     def omega(self) -> float:
         """sqrt(g / z) in 1/s (eq. 3 with z constant and zdd = 0)."""
         return math.sqrt(self.gravity_mps2 / self.com_height_m)
+
+    @property
+    def omega2(self) -> float:
+        """g / z in 1/s^2."""
+        return self.gravity_mps2 / self.com_height_m
+
+    @property
+    def sole(self) -> Sole:
+        """The sole rectangle the controller knows (``sole_toe_m``, ``sole_heel_m``, ``sole_side_m``)."""
+        return Sole(self.sole_toe_m, self.sole_heel_m, self.sole_side_m)
+
+    @property
+    def initial_feet(self) -> tuple:
+        """((left x, y), (right x, y)) of the initial stance (m): (0, +-``foot_y_m``)."""
+        return (0.0, self.foot_y_m), (0.0, -self.foot_y_m)
+
+    @property
+    def foot_location(self) -> FootLocationParams:
+        """The constants of eq. (6)-(8) for the foot planner."""
+        return FootLocationParams(self.lambda_x, self.lambda_y, self.a_m2, self.inner_boundary_offset_m,
+                                  self.max_foot_lag_m)
 
     def validate(self) -> "WalkConfig":
         """Raises ConfigError naming the first field out of its range."""
@@ -302,77 +326,6 @@ class WalkConfig:
         return dataclasses.replace(self, **kwargs).validate()
 
 
-def mighty_walk_config() -> WalkConfig:
-    """Section IV's controller on mighty's own feet (``../shared/mighty``).
-
-    mighty's sole reaches 0.0564 m to the toe, 0.0426 m to the heel and
-    0.036 m to each side of the ankle; the ankles stand 0.042 m either side
-    of the midline.  The hip extension limit (-30 deg) is what bounds the
-    stride: the rear sole must stay reachable while the COM passes over the
-    front foot.  The COM is lowered to 0.26 m (the paper's pendulum: 0.27 m)
-    so that a 0.1 m stride keeps 0.1 rad of joint-limit margin, and the
-    lifted foot is drawn along once it trails the COM by 0.08 m
-    (``max_foot_lag_m``).
-    """
-    return WalkConfig(sole_toe_m=0.0564, sole_heel_m=0.0426, sole_side_m=0.036, foot_y_m=0.042,
-                      inner_boundary_offset_m=0.072, stride_m=0.1, com_height_m=0.26,
-                      max_foot_lag_m=0.08).validate()
-
-
-def mighty_dynamic_walk_config() -> WalkConfig:
-    """:func:`mighty_walk_config` for mighty in Drake's full dynamics (``full_body``); 20 steps.
-
-    Beyond the paper, each for a reason the kinematic replay does not see:
-
-    * the soles the controller knows (``sole_*``: 0.04 m to the toe,
-      0.035 m to the heel, 0.03 m to each side) lie inside mighty's real
-      sole (0.0564 / 0.0426 / 0.036 m, which carries the contact): the
-      paper's walk rides the desired ZMP on the sole's edge, where a real
-      foot starts to roll, and 4 cm ahead of the ankle is what mighty's
-      left ankle-pitch motor (2.8 N m stall in the model data) can still
-      hold under the robot's weight (2.2 N m);
-    * stride 0.07 m: at 0.1 m the COM runs more than 0.116 m ahead of
-      the rear foot before it can lift, out of the rear leg's reach;
-    * the swing foot follows a speed- and acceleration-bounded trajectory
-      (0.6 m/s, 3 m/s^2: the swinging leg, 22 % of the mass, then shifts
-      the ZMP of the whole-body motion by about 1.5 cm, against 7 cm with
-      the paper's filter), with the ``box`` height profile (1.5 cm), and is
-      drawn along once it trails the COM by 1 cm.  It crosses the landing
-      circle of eq. (10) as the paper's foot does: brought to rest on it
-      (``land_on_circle``) the foot lands later every step and the pendulum
-      walk itself speeds up until it falls at its seventh step, where this
-      one walks 20 steps and stops;
-    * the servos get inverse-dynamics feed-forward (which keeps the soles'
-      centres of pressure within what mighty's feet and ankle motors can
-      take) and the IP observer compensates the swinging leg's angular
-      momentum;
-    * the loop closes on the plant's contact and forces as well as on its
-      COM: the swinging foot lands when it touches the ground once theta
-      >= 0.8 (it meets the ground some 12 ms before theta = 1, still
-      moving), foot force difference control shares the weight between
-      the soles in double support as the desired ZMP asks (the real ZMP
-      lagged the desired one there by 3 - 16 mm on average, speeding the
-      COM up), and the swinging
-      sole's target is corrected by the stance sole's measured offset
-      (the feet landed 0.7 mm short each step, and the offsets added up);
-    * the IP observer's pull toward the measured COM is 1.5 rad/s (with
-      the first two of these pieces, at 3 rad/s the 20 steps fell at the
-      16th, at 2 rad/s in the stop).
-
-    The paper's gait parameters (r, poles) are kept.  Status (issue 4): it
-    stands, walks its 20 steps and stops, every landing within 5 mm of its
-    footprint (README, "Full-body dynamics").
-    """
-    base = mighty_walk_config()
-    return dataclasses.replace(
-        base, steps=20, stride_m=0.07, sole_toe_m=0.04, sole_heel_m=0.035, sole_side_m=0.03,
-        max_foot_lag_m=0.01, swing_height_m=0.015, swing_profile="box", foot_max_speed_mps=0.6,
-        foot_max_accel_mps2=3.0, land_on_circle=False, observer_bandwidth_radps=1.5,
-        full_body=dataclasses.replace(base.full_body, feedforward=True, momentum_compensation=True,
-                                      contact_touchdown_theta=0.8, force_difference_gain_m_per_ns=3e-4,
-                                      stance_feedback=True)).validate()
-
-
 def _finite(v) -> bool:
     try:
         return math.isfinite(float(v))
@@ -386,11 +339,14 @@ def _positive(cfg, name, value=None):
         raise ConfigError(f"{name}: must be > 0, got {v}")
 
 
-def load_config(path: str | Path) -> WalkConfig:
+def load_config(path: str | Path, defaults: WalkConfig | None = None) -> WalkConfig:
     """Reads a YAML file written by :func:`dump_config` (any subset of fields).
 
-    Raises ConfigError if the file is missing, unreadable, malformed, has an
-    unknown key or a value out of range.
+    Fields the file leaves out keep their value in ``defaults`` (default:
+    :class:`WalkConfig`'s; pass a model's preset, e.g.
+    ``MODELS["mighty"].preset()``, to start from that model's).  Raises
+    ConfigError if the file is missing, unreadable, malformed, has an
+    unknown key (with the nearest accepted one) or a value out of range.
     """
     path = Path(path)
     if not path.exists():
@@ -405,7 +361,22 @@ def load_config(path: str | Path) -> WalkConfig:
         raise ConfigError(f"config file {path} cannot be read: {e.strerror or e}") from None
     except UnicodeDecodeError as e:
         raise ConfigError(f"config file {path} cannot be read: not UTF-8 text (byte {e.start})") from None
-    return load_config_text(text, source=str(path))
+    return load_config_text(text, source=str(path), defaults=defaults)
+
+
+def did_you_mean(word: str, choices) -> str:
+    """`` (did you mean 'x'?)`` for the choice nearest to a mistyped ``word``, or an empty string."""
+    import difflib
+    close = difflib.get_close_matches(str(word), [str(c) for c in choices], n=1, cutoff=0.6)
+    return f" (did you mean {close[0]!r}?)" if close else ""
+
+
+def _check_keys(data: dict, schema, source: str, prefix: str = "") -> None:
+    fields = [f.name for f in dataclasses.fields(schema)]
+    for key in map(str, data):
+        if key not in fields:
+            raise ConfigError(f"config {source}: unknown field {prefix + key!r}{did_you_mean(key, fields)}; "
+                              f"accepted: {sorted(fields)}")
 
 
 class _UniqueKeyLoader(yaml.SafeLoader):
@@ -425,10 +396,11 @@ class _UniqueKeyLoader(yaml.SafeLoader):
         return super().construct_mapping(node, deep=deep)
 
 
-def load_config_text(text: str, source: str = "<string>") -> WalkConfig:
+def load_config_text(text: str, source: str = "<string>", defaults: WalkConfig | None = None) -> WalkConfig:
     """Parses YAML text into a validated WalkConfig (see :func:`load_config`)."""
+    base = WalkConfig() if defaults is None else copy.deepcopy(defaults)
     if not text.strip():
-        return WalkConfig().validate()
+        return base.validate()
     try:
         data = yaml.load(text, Loader=_UniqueKeyLoader)
     except yaml.YAMLError as e:
@@ -438,13 +410,13 @@ def load_config_text(text: str, source: str = "<string>") -> WalkConfig:
             where = f" (line {mark.line + 1}, column {mark.column + 1})"
         raise ConfigError(f"config {source}: malformed YAML{where}: {getattr(e, 'problem', e)}") from None
     if data is None:
-        return WalkConfig().validate()
+        return base.validate()
     if not isinstance(data, dict):
         raise ConfigError(f"config {source}: must be a mapping of field: value, got {type(data).__name__}")
+    _check_keys(data, WalkConfig, source)
+    if isinstance(data.get("full_body"), dict):
+        _check_keys(data["full_body"], FullBodyConfig, source, prefix="full_body.")
     fields = {f.name: f for f in dataclasses.fields(WalkConfig)}
-    unknown = sorted(set(map(str, data)) - set(fields))
-    if unknown:
-        raise ConfigError(f"config {source}: unknown field(s) {unknown}; accepted: {sorted(fields)}")
     for key, value in data.items():
         # Load field by field so a wrong type names its field.
         try:
@@ -454,7 +426,7 @@ def load_config_text(text: str, source: str = "<string>") -> WalkConfig:
                         FullBodyConfig: f"a mapping of {sorted(FullBodyConfig.__dataclass_fields__)}"}.get(
                 fields[key].type, "a list of numbers")
             raise ConfigError(f"{key}: must be {expected}, got {value!r}") from None
-    cfg = yaml_load_typed(schema=WalkConfig, data=text)
+    cfg = yaml_load_typed(schema=WalkConfig, data=text, defaults=base)
     return cfg.validate()
 
 

@@ -1,19 +1,20 @@
 #!/usr/bin/env python3
 """Write ``models/mighty.urdf`` from the RoKi model of the small humanoid "mighty".
 
-The source is the authors' RoKi model ``mighty.ztk`` (RoKi's ZTK text format)
-in the reference-data folder. The folder's ``links-world-aligned.txt`` (the
-same tree evaluated at the zero pose) is read only to cross-check this tool's
-kinematics: the tool stops with an error if the two disagree.
+The source is the authors' model data of mighty, which the repository does
+not ship: their RoKi model ``mighty.ztk`` (RoKi's ZTK text format) and
+``links-world-aligned.txt`` (the same tree evaluated at the zero pose, read
+only to cross-check this tool's kinematics: the tool stops with an error if
+the two disagree), in one folder given with ``--data`` (or the environment
+variable ``SIMREG_MIGHTY_DATA``).
 
 Regenerate the committed URDF from the repository root::
 
-    python tools/make_mighty_urdf.py                    # data in ../shared/mighty
-    python tools/make_mighty_urdf.py DATA_DIR -o models/mighty.urdf
-    python tools/make_mighty_urdf.py --check            # exit 1 if the URDF is stale
+    python tools/make_mighty_urdf.py --data DATA_DIR              # writes models/mighty.urdf
+    python tools/make_mighty_urdf.py --data DATA_DIR -o OUT.urdf
+    python tools/make_mighty_urdf.py --data DATA_DIR --check      # exit 1 if the URDF is stale
 
-The data folder defaults to ``../shared/mighty`` relative to the repository
-root, the output to ``models/mighty.urdf``. The tool needs numpy only.
+The tool needs numpy only.
 
 Conventions read from the ZTK file (RoKi):
 
@@ -56,6 +57,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import re
 import sys
 import xml.etree.ElementTree as ET
@@ -65,7 +67,8 @@ from pathlib import Path
 import numpy as np
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
-DEFAULT_DATA_DIR = REPO_ROOT.parent / "shared" / "mighty"
+DATA_ENV = "SIMREG_MIGHTY_DATA"
+"""Environment variable naming the folder of the authors' model data, when ``--data`` is not given."""
 DEFAULT_OUTPUT = REPO_ROOT / "models" / "mighty.urdf"
 
 DRAKE_NS = "http://drake.mit.edu"
@@ -527,16 +530,18 @@ def urdf_text(data_dir: Path) -> str:
 def main(argv: list[str] | None = None) -> int:
     """Command line entry point; see the module docstring."""
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("data_dir", nargs="?", type=Path, default=DEFAULT_DATA_DIR,
-                        help="folder with mighty.ztk and links-world-aligned.txt "
-                             "(default: ../shared/mighty from the repository root)")
+    parser.add_argument("--data", dest="data_dir", type=Path, default=os.environ.get(DATA_ENV) or None,
+                        help="folder with the authors' mighty.ztk and links-world-aligned.txt "
+                             f"(default: the environment variable {DATA_ENV})")
     parser.add_argument("-o", "--output", type=Path, default=DEFAULT_OUTPUT,
                         help="URDF to write (default: models/mighty.urdf)")
     parser.add_argument("--check", action="store_true",
                         help="write nothing; exit 1 if the output differs from what would be written")
     args = parser.parse_args(argv)
+    if args.data_dir is None:
+        parser.error(f"--data: give the folder of the authors' model data of mighty (mighty.ztk), or set {DATA_ENV}")
     try:
-        text = urdf_text(args.data_dir)
+        text = urdf_text(Path(args.data_dir))
     except (OSError, DataError) as error:
         print(f"make_mighty_urdf: {error}", file=sys.stderr)
         return 2

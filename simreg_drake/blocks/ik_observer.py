@@ -1,0 +1,400 @@
+"""The paper's "motion rate resolver": desired COM and feet -> mighty's joint angles.
+
+Fig. 8 of the paper joins the COM controller and the foot relocation in "the
+inverse kinematics solver (the motion rate resolver)"; Fig. 13 replays the
+pendulum walk on mighty through it.  :class:`IkObserver` is that solver as a
+Drake system, resolved-rate IK on the Jacobians of a MultibodyPlant holding
+only mighty (:mod:`simreg_drake.plants.mighty`).
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import warnings
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.multibody.plant import MultibodyPlant
+from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
+
+from ..core.gait import SUPPORT_SIZE, Support
+from ..core.rotation import rotation_error
+from ..errors import ConfigError, IkUnreachableWarning
+from ..plants import mighty
+
+_LOG = logging.getLogger(__name__)
+
+__all__ = ["IkObserver", "IkUnreachableWarning"]
+
+
+class IkObserver(LeafSystem):
+    """Joint angles of mighty realising a desired COM and desired sole positions.
+
+    Inputs (SI units, world frame: x forward, y left, z up, ground z = 0):
+
+    * ``desired_com`` (3, m): mighty's whole-body center of mass; from
+      :class:`~simreg_drake.blocks.ip_observer.IpObserver`, whose z is the pendulum
+      height ``com_height_m``.
+    * ``foot_positions`` (6, m): [left x, y, z, right x, y, z] of the sole
+      frames ``left_sole`` / ``right_sole`` (the bottom of each sole, below
+      the ankle-pitch axis), as :class:`~simreg_drake.blocks.swing_foot.SwingFootTrajectory`
+      gives them.
+    * ``support`` (6, optional): the :class:`~simreg_drake.core.gait.Support`
+      vector of :class:`~simreg_drake.blocks.gait_transition.GaitTransition`; only
+      its grounded flags are read.  When connected, a foot in the
+      air weighs ``swing_weight`` in the least squares, so an unreachable
+      swing foot falls short of its target instead of dragging the COM and
+      the standing sole with it.  Unconnected: every task weighs the same.
+
+    Besides those targets every pose keeps the torso upright and facing +x
+    and both soles flat and facing +x (orientation = identity); the arms
+    stay at their initial angles (:data:`~simreg_drake.plants.mighty.ARM_NEUTRAL_ANGLES`).
+    That is 18 tasks for the 18 free velocities (6 of the floating torso,
+    6 per leg).
+
+    Outputs:
+
+    * ``mighty_positions`` (27): the full generalized positions q of a plant
+      holding only mighty (:func:`~simreg_drake.plants.mighty.make_mighty_plant`): torso quaternion
+      (w, x, y, z), torso position (m), then the 20 joint angles (rad) in
+      the plant's order.
+    * ``com_error`` (1, m): |desired COM - COM(q)| of that q.
+    * ``foot_error`` (1, m): the larger |desired - actual| of the two sole
+      positions of that q.
+
+    **Algorithm.**  The discrete state q is the IK solution of the last
+    control tick; a periodic discrete update every ``period_s``
+    stores the solution for the current inputs.  ``mighty_positions`` is that
+    solution (cached): from q, at most ``max_iterations`` Newton steps of
+    damped, weighted least squares on the plant's own Jacobians
+    (``CalcJacobianCenterOfMassTranslationalVelocity``,
+    ``CalcJacobianSpatialVelocity`` of the sole and torso frames, with
+    respect to v), stopping once every position error is below
+    ``tolerance_m`` and every orientation error below ``tolerance_m /
+    orientation_length_m``.  Orientation errors are angle-axis vectors
+    (rad) scaled by ``orientation_length_m`` (m/rad) so all rows are in
+    metres.  The velocity step is mapped to a position step with
+    ``MultibodyPlant.MapVelocityToQDot`` and the quaternion renormalised.
+    Joint limits are kept by an active set: a leg joint whose step would
+    cross its limit is put on the limit and held there while the others are
+    re-solved (so q never leaves the limits); a step is scaled down to at
+    most ``max_step_rad`` per joint.  The output therefore has no lag on its
+    inputs; the stored q and the one before it are only the warm start
+    (:meth:`warm_start`, their linear extrapolation).
+
+    **Unreachable targets.**  When the solution is still more than
+    ``unreachable_m`` (COM or sole position) or ``unreachable_m /
+    orientation_length_m`` rad (orientation) away after the iterations, the
+    IK keeps that nearest pose (least squares, within the limits) and warns
+    once per episode (an :class:`IkUnreachableWarning` stating the residual
+    in mm); the episode's worst residual is logged (``logging``, INFO) when
+    the targets become reachable again.  Non-finite inputs hold q, report
+    an infinite error and warn the same way.  No output is ever NaN.
+
+    **Initial state**: :func:`~simreg_drake.plants.mighty.standing_pose` at
+    ``com_height_m`` and ``foot_y_m`` (one full InverseKinematics solve, in
+    the constructor).
+
+    **Scratch storage.**  The system keeps one plant Context of its own as
+    scratch space for kinematics; it is fully overwritten (all positions)
+    before each use and carries nothing from one call to the next, so two
+    Contexts of this system do not interact (but do not evaluate them from
+    two threads at once).  Everything that evolves (q, the unreachable
+    flag) is in the Context's discrete state.
+
+    .. pydrake_system::
+
+        name: IkObserver
+        input_ports:
+        - desired_com
+        - foot_positions
+        - support (optional)
+        output_ports:
+        - mighty_positions
+        - com_error
+        - foot_error
+    """
+
+    def __init__(self, plant: MultibodyPlant, *, com_height_m: float, foot_y_m: float, period_s: float = 0.001,
+                 tolerance_m: float = 1e-6, unreachable_m: float = 1e-3, max_iterations: int = 4,
+                 damping_m: float = 1e-3, swing_weight: float = 0.05, orientation_length_m: float = 0.05,
+                 max_step_rad: float = 0.3):
+        super().__init__()
+        for name, value in (("tolerance_m", tolerance_m), ("unreachable_m", unreachable_m),
+                            ("damping_m", damping_m), ("swing_weight", swing_weight),
+                            ("orientation_length_m", orientation_length_m), ("max_step_rad", max_step_rad)):
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+                raise ConfigError(f"IkObserver {name}: must be a positive number, got {value!r}")
+        if isinstance(max_iterations, bool) or not isinstance(max_iterations, int) or max_iterations < 1:
+            raise ConfigError(f"IkObserver max_iterations: must be an integer >= 1, got {max_iterations!r}")
+        self._tol = float(tolerance_m)
+        self._unreachable = float(unreachable_m)
+        self._max_iter = max_iterations
+        self._damping2 = float(damping_m) ** 2
+        self._swing_weight = float(swing_weight)
+        self._ori_len = float(orientation_length_m)
+        self._max_step = float(max_step_rad)
+
+        if not plant.is_finalized():
+            raise ConfigError("IkObserver needs a finalized MultibodyPlant")
+        if not plant.HasModelInstanceNamed(mighty.MODEL_NAME):
+            raise ConfigError(f"IkObserver: the plant has no model instance named {mighty.MODEL_NAME!r}")
+        self._plant = plant
+        self._instance = plant.GetModelInstanceByName(mighty.MODEL_NAME)
+        if plant.num_positions() != plant.num_positions(self._instance):
+            raise ConfigError("IkObserver needs a plant holding only mighty")
+        # Scratch storage for kinematics (see the class docstring): fully
+        # overwritten with SetPositions before every use.
+        self._scratch = plant.CreateDefaultContext()
+        self._left = plant.GetFrameByName(mighty.LEFT_SOLE_FRAME, self._instance)
+        self._right = plant.GetFrameByName(mighty.RIGHT_SOLE_FRAME, self._instance)
+        torso = plant.GetBodyByName(mighty.TORSO_BODY, self._instance)
+        self._torso = torso.body_frame()
+        self._nq, self._nv = plant.num_positions(), plant.num_velocities()
+        q_base = torso.floating_positions_start()
+        v_base = torso.floating_velocities_start_in_v()
+        self._quat = slice(q_base, q_base + 4)
+        legs = [plant.GetJointByName(n, self._instance) for n in mighty.LEFT_LEG_JOINTS + mighty.RIGHT_LEG_JOINTS]
+        self._leg_q = np.array([j.position_start() for j in legs])
+        self._cols = np.array(list(range(v_base, v_base + 6)) + [j.velocity_start() for j in legs])
+        self._lower = np.array([j.position_lower_limits()[0] for j in legs])
+        self._upper = np.array([j.position_upper_limits()[0] for j in legs])
+        self._n_base = 6
+        joints = [plant.GetJointByName(n, self._instance) for n in mighty.JOINT_NAMES]
+        self._joint_q = np.array([j.position_start() for j in joints])
+        self._joint_lower = np.array([j.position_lower_limits()[0] for j in joints])
+        self._joint_upper = np.array([j.position_upper_limits()[0] for j in joints])
+
+        q0 = mighty.standing_pose(plant, self._scratch, com_height_m, foot_y_m, model_instance=self._instance)
+        q0[self._joint_q] = np.clip(q0[self._joint_q], self._joint_lower, self._joint_upper)
+        self._q0 = q0
+
+        self.desired_com_input = self.DeclareVectorInputPort("desired_com", 3)
+        self.foot_positions_input = self.DeclareVectorInputPort("foot_positions", 6)
+        self.support_input = self.DeclareVectorInputPort("support", SUPPORT_SIZE)
+        self._q_index = self.DeclareDiscreteState(BasicVector(q0))
+        # The solution of the tick before: with q it extrapolates the warm start.
+        self._q_prev_index = self.DeclareDiscreteState(BasicVector(q0))
+        # [unreachable now (0/1), worst residual of the episode (m), episode start (s)]
+        self._status_index = self.DeclareDiscreteState(BasicVector([0.0, 0.0, 0.0]))
+        self._solution_size = self._nq + 3
+        self._solution_cache = self.DeclareCacheEntry(
+            "ik_solution",
+            ValueProducer(allocate=lambda: AbstractValue.Make(np.zeros(self._solution_size)),
+                          calc=self._calc_solution),
+            prerequisites_of_calc={self.xd_ticket(), self.all_input_ports_ticket()})
+        deps = {self._solution_cache.ticket()}
+        self.mighty_positions_output = self.DeclareVectorOutputPort(
+            "mighty_positions", self._nq, self._calc_positions, prerequisites_of_calc=deps)
+        self.com_error_output = self.DeclareVectorOutputPort(
+            "com_error", 1, self._calc_com_error, prerequisites_of_calc=deps)
+        self.foot_error_output = self.DeclareVectorOutputPort(
+            "foot_error", 1, self._calc_foot_error, prerequisites_of_calc=deps)
+        self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
+
+    # ----------------------------------------------------------------- public
+    @property
+    def plant(self) -> MultibodyPlant:
+        """The plant whose positions ``mighty_positions`` holds (read-only use)."""
+        return self._plant
+
+    def initial_positions(self) -> np.ndarray:
+        """The standing pose the state starts from (a copy)."""
+        return self._q0.copy()
+
+    def joint_limits(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(position indices in q, lower, upper) of mighty's 20 revolute joints (rad)."""
+        return self._joint_q.copy(), self._joint_lower.copy(), self._joint_upper.copy()
+
+    def set_positions(self, context, q) -> None:
+        """Overwrites the stored q (warm start) in this system's ``context``."""
+        q = np.asarray(q, dtype=float)
+        if q.shape != (self._nq,) or not np.all(np.isfinite(q)):
+            raise ConfigError(f"IkObserver.set_positions: needs {self._nq} finite values")
+        q = q.copy()
+        q[self._quat] /= np.linalg.norm(q[self._quat])
+        q[self._joint_q] = np.clip(q[self._joint_q], self._joint_lower, self._joint_upper)
+        context.get_mutable_discrete_state(self._q_index).SetFromVector(q)
+        context.get_mutable_discrete_state(self._q_prev_index).SetFromVector(q)
+
+    def forward_kinematics(self, q) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(COM (3), left sole position (3), right sole position (3)) of q, m, world."""
+        plant, ctx = self._plant, self._scratch
+        plant.SetPositions(ctx, np.asarray(q, dtype=float))
+        com = plant.CalcCenterOfMassPositionInWorld(ctx, [self._instance])
+        return (com, self._left.CalcPoseInWorld(ctx).translation(),
+                self._right.CalcPoseInWorld(ctx).translation())
+
+    # --------------------------------------------------------------- the solve
+    def _task_residual(self, q, com_d, feet_d):
+        """Task errors at q: (rows (18), com err, foot err, orientation err (rad)); sets the scratch q."""
+        plant, ctx = self._plant, self._scratch
+        plant.SetPositions(ctx, q)
+        com = plant.CalcCenterOfMassPositionInWorld(ctx, [self._instance])
+        X_L = self._left.CalcPoseInWorld(ctx)
+        X_R = self._right.CalcPoseInWorld(ctx)
+        R_B = self._torso.CalcPoseInWorld(ctx).rotation().matrix()
+        e_com = com_d - com
+        e_pl = feet_d[0:3] - X_L.translation()
+        e_pr = feet_d[3:6] - X_R.translation()
+        e_rl = rotation_error(X_L.rotation().matrix())
+        e_rr = rotation_error(X_R.rotation().matrix())
+        e_rb = rotation_error(R_B)
+        L = self._ori_len
+        rows = np.concatenate([e_com, L * e_rl, e_pl, L * e_rr, e_pr, L * e_rb])
+        ori = max(np.linalg.norm(e_rl), np.linalg.norm(e_rr), np.linalg.norm(e_rb))
+        return rows, float(np.linalg.norm(e_com)), float(max(np.linalg.norm(e_pl), np.linalg.norm(e_pr))), ori
+
+    def _task_jacobian(self):
+        """The 18 x 18 task Jacobian (rows as in _task_residual, free velocity columns) at the scratch q."""
+        J_com, J_l, J_r, J_b = mighty.task_jacobians(self._plant, self._scratch, (self._left, self._right),
+                                                     self._torso, com_instances=[self._instance])
+        L = self._ori_len
+        J = np.vstack([J_com, L * J_l[0:3], J_l[3:6], L * J_r[0:3], J_r[3:6], L * J_b[0:3]])
+        return J[:, self._cols]
+
+    def _dls_step(self, q, J, e, weights):
+        """Weighted damped least-squares step (free velocities) that keeps the legs within limits."""
+        Jw = J * weights[:, None]
+        ew = e * weights
+        n = Jw.shape[1]
+        nb = self._n_base
+        q_leg = q[self._leg_q]
+        free = np.ones(n, dtype=bool)
+        dv = np.zeros(n)
+        for _ in range(n - nb + 1):
+            A = Jw[:, free]
+            r = ew - Jw[:, ~free] @ dv[~free]
+            H = A.T @ A
+            H[np.diag_indices_from(H)] += self._damping2
+            dv[free] = np.linalg.solve(H, A.T @ r)
+            new = q_leg + dv[nb:]
+            out = free[nb:] & ((new > self._upper) | (new < self._lower))
+            if not out.any():
+                break
+            # Put each joint that would cross a limit on it and hold it there.
+            idx = np.flatnonzero(out)
+            dv[nb + idx] = np.clip(new[idx], self._lower[idx], self._upper[idx]) - q_leg[idx]
+            free[nb + idx] = False
+        # Scale the whole step (toward q, so still within the limits) to a trust region.
+        biggest = max(float(np.max(np.abs(dv[nb:]))) if n > nb else 0.0,
+                      float(np.max(np.abs(dv[0:3]))),
+                      float(np.max(np.abs(dv[3:6]))) / self._ori_len)
+        if biggest > self._max_step:
+            dv *= self._max_step / biggest
+        return dv
+
+    def _integrate(self, q, dv_free):
+        """q advanced by the velocity step (quaternion via MapVelocityToQDot, renormalised, limits clamped)."""
+        dv = np.zeros(self._nv)
+        dv[self._cols] = dv_free
+        qdot = self._plant.MapVelocityToQDot(self._scratch, dv)  # the scratch holds q (see _task_residual)
+        q_new = q + qdot
+        q_new[self._quat] /= np.linalg.norm(q_new[self._quat])
+        q_new[self._leg_q] = np.clip(q_new[self._leg_q], self._lower, self._upper)
+        return q_new
+
+    def solve(self, q_start, desired_com, foot_positions, grounded=(True, True)):
+        """IK from q_start: (q, com error (m), foot error (m), orientation error (rad)).
+
+        Pure with respect to the system (uses only the scratch context).
+        ``grounded``: which soles are on the ground (the other weighs
+        ``swing_weight``).
+        """
+        com_d = np.asarray(desired_com, dtype=float)
+        feet_d = np.asarray(foot_positions, dtype=float)
+        q = np.array(q_start, dtype=float)
+        if not (np.all(np.isfinite(com_d)) and np.all(np.isfinite(feet_d)) and np.all(np.isfinite(q))):
+            return q, math.inf, math.inf, math.inf
+        # Rows: COM 0:3, left sole orientation 3:6 and position 6:9, right 9:12 and 12:15, torso 15:18.
+        w = np.ones(18)
+        if grounded[1] and not grounded[0]:
+            w[6:9] = self._swing_weight    # the left sole swings
+        elif grounded[0] and not grounded[1]:
+            w[12:15] = self._swing_weight  # the right sole swings
+        tol_ori = self._tol / self._ori_len
+        previous = math.inf
+        for it in range(self._max_iter + 1):
+            e, com_err, foot_err, ori_err = self._task_residual(q, com_d, feet_d)
+            if (com_err < self._tol and foot_err < self._tol and ori_err < tol_ori) or it == self._max_iter:
+                break
+            # Stalled on an unreachable target: more iterations this tick gain nothing.
+            cost = float(np.linalg.norm(e * w))
+            if cost > 0.99 * previous:
+                break
+            previous = cost
+            J = self._task_jacobian()
+            dv = self._dls_step(q, J, e, w)
+            q_new = self._integrate(q, dv)
+            if not np.all(np.isfinite(q_new)):  # cannot happen with finite data; never publish NaN
+                break
+            q = q_new
+        return q, com_err, foot_err, ori_err
+
+    # ------------------------------------------------------------- callbacks
+    def _grounded(self, context):
+        if not self.support_input.HasValue(context):
+            return (True, True)
+        return Support(*self.support_input.Eval(context).tolist()).grounded()
+
+    def _calc_solution(self, context, value):
+        q, com_err, foot_err, ori_err = self.solve(
+            self.warm_start(context), self.desired_com_input.Eval(context),
+            self.foot_positions_input.Eval(context), self._grounded(context))
+        out = np.empty(self._solution_size)
+        out[:self._nq] = q
+        out[self._nq:] = (com_err, foot_err, ori_err)
+        value.set_value(out)
+
+    def warm_start(self, context) -> np.ndarray:
+        """The tick's first guess: q + (q - q_prev), the last two solutions extrapolated (within the limits).
+
+        Targets that move smoothly then need about one Newton step a tick
+        instead of two; the solution is the same to the tolerance.
+        """
+        q = context.get_discrete_state(self._q_index).get_value()
+        start = 2.0 * q - context.get_discrete_state(self._q_prev_index).get_value()
+        start[self._quat] /= np.linalg.norm(start[self._quat])
+        start[self._joint_q] = np.clip(start[self._joint_q], self._joint_lower, self._joint_upper)
+        return start
+
+    def _solution(self, context) -> np.ndarray:
+        return self._solution_cache.Eval(context)
+
+    def _calc_positions(self, context, output):
+        output.SetFromVector(self._solution(context)[:self._nq])
+
+    def _calc_com_error(self, context, output):
+        output.SetAtIndex(0, self._solution(context)[self._nq])
+
+    def _calc_foot_error(self, context, output):
+        output.SetAtIndex(0, self._solution(context)[self._nq + 1])
+
+    def _update(self, context, discrete_state):
+        sol = self._solution(context)
+        com_err, foot_err, ori_err = (float(x) for x in sol[self._nq:])
+        discrete_state.get_mutable_vector(self._q_prev_index).SetFromVector(
+            context.get_discrete_state(self._q_index).get_value())
+        discrete_state.get_mutable_vector(self._q_index).SetFromVector(sol[:self._nq])
+        status = context.get_discrete_state(self._status_index).get_value()
+        residual = max(com_err, foot_err, ori_err * self._ori_len)
+        t = context.get_time()
+        if residual > self._unreachable:
+            if status[0] < 0.5:
+                what = ("the targets are not finite" if not math.isfinite(residual) else
+                        f"residual COM {1e3 * com_err:.1f} mm, soles {1e3 * foot_err:.1f} mm, "
+                        f"orientation {math.degrees(ori_err):.2f} deg")
+                warnings.warn(IkUnreachableWarning(
+                    f"IkObserver '{self.get_name()}': desired COM/feet out of mighty's reach at "
+                    f"t = {t:.3f} s ({what}; tolerance {1e3 * self._unreachable:g} mm); "
+                    f"holding the nearest pose within the joint limits"), stacklevel=2)
+                status = (1.0, residual, t)
+            else:
+                status = (1.0, max(status[1], residual), status[2])
+        else:
+            if status[0] > 0.5:
+                _LOG.info("IkObserver '%s': targets reachable again at t = %.3f s after %.3f s; "
+                          "worst residual %.1f mm", self.get_name(), t, t - status[2], 1e3 * status[1])
+            status = (0.0, 0.0, 0.0)
+        discrete_state.get_mutable_vector(self._status_index).SetFromVector(status)

@@ -1,0 +1,134 @@
+"""The gait state and the support as named vectors (section III).
+
+:class:`GaitState` is the discrete state of the support-state / goal-state
+transition and what it publishes on its ``gait_state`` port; :class:`Support`
+is the ``support`` port's vector (the feet and which of them are grounded).
+Both are ``typing.NamedTuple`` s: read a port's value or a logged row as
+``GaitState(*row)`` and its fields by name (``g.phase``, ``g.ref_x``); the
+1 kHz blocks read them at tuple speed (Drake's ``namedview`` reads through a
+property chain about twice as slow) and build new ones with ``_replace``.
+Positions are world x/y in metres.
+"""
+
+from typing import NamedTuple
+
+import numpy as np
+
+from .polygon import convex_hull, sole_polygon
+
+DOUBLE, SINGLE = 0.0, 1.0
+"""``GaitState.phase``: double support, single support (a kicking foot in the air)."""
+LEFT, RIGHT = 0, 1
+"""Foot indices: ``GaitState.pivot`` and every (left, right) pair."""
+WALKING, STOPPING, SETTLED = 0.0, 1.0, 2.0
+"""``GaitState.stage``: walking; stopping (the last step done, the COM still moving); settled."""
+FOOT_NAMES = ("left", "right")
+
+
+class GaitState(NamedTuple):
+    """The state of the coupled support-state / goal-state transition (section III)."""
+
+    phase: float
+    """:data:`DOUBLE` or :data:`SINGLE`."""
+    pivot: float
+    """The pivoting foot, :data:`LEFT` or :data:`RIGHT` (the kicking foot is the other)."""
+    left_x: float
+    """Where the left foot stands (its last touchdown; in the air, its lift-off spot)."""
+    left_y: float
+    right_x: float
+    """Where the right foot stands."""
+    right_y: float
+    kick0_x: float
+    """p_K0: the kicking foot's position at lift-off (eq. 9-10)."""
+    kick0_y: float
+    radius: float
+    """|x_S - x_K0 + s| (m), the landing radius of eq. (10)."""
+    steps_done: float
+    """Touchdowns so far."""
+    stage: float
+    """:data:`WALKING`, :data:`STOPPING` or :data:`SETTLED`."""
+    ref_x: float
+    """Referential COM of eq. (11) set at the last transition (before any swing blend)."""
+    ref_y: float
+
+    @property
+    def is_single(self) -> bool:
+        return self.phase > 0.5
+
+    @property
+    def pivot_foot(self) -> int:
+        return int(round(self.pivot))
+
+    @property
+    def kicking_foot(self) -> int:
+        return 1 - self.pivot_foot
+
+    def foot_xy(self, foot: int) -> tuple[float, float]:
+        """Standing position (x, y) of foot :data:`LEFT` or :data:`RIGHT`."""
+        return (self.left_x, self.left_y) if foot == LEFT else (self.right_x, self.right_y)
+
+    @property
+    def kick0_xy(self) -> tuple[float, float]:
+        return self.kick0_x, self.kick0_y
+
+    def grounded(self) -> tuple[bool, bool]:
+        """(left on the ground, right on the ground)."""
+        if not self.is_single:
+            return True, True
+        p = self.pivot_foot
+        return p == LEFT, p == RIGHT
+
+    def support(self) -> "Support":
+        """The :class:`Support` of this state."""
+        left, right = self.grounded()
+        return Support(self.left_x, self.left_y, self.right_x, self.right_y, float(left), float(right))
+
+    def support_label(self) -> str:
+        """'double', 'left' or 'right': the soles on the ground."""
+        return FOOT_NAMES[self.pivot_foot] if self.is_single else "double"
+
+    def with_foot(self, foot: int, xy) -> "GaitState":
+        """A copy with foot ``foot`` standing at ``xy``."""
+        if foot == LEFT:
+            return self._replace(left_x=xy[0], left_y=xy[1])
+        return self._replace(right_x=xy[0], right_y=xy[1])
+
+    def feet_midpoint(self) -> tuple[float, float]:
+        return 0.5 * (self.left_x + self.right_x), 0.5 * (self.left_y + self.right_y)
+
+
+GAIT_STATE_SIZE = len(GaitState._fields)
+
+
+class Support(NamedTuple):
+    """The soles and which are on the ground: the ``support`` port (m, world x/y; flags 1 or 0)."""
+
+    left_x: float
+    left_y: float
+    right_x: float
+    right_y: float
+    left_down: float
+    right_down: float
+
+    def foot_xy(self, foot: int) -> tuple[float, float]:
+        return (self.left_x, self.left_y) if foot == LEFT else (self.right_x, self.right_y)
+
+    def grounded(self) -> tuple[bool, bool]:
+        """(left on the ground, right on the ground)."""
+        return self.left_down > 0.5, self.right_down > 0.5
+
+
+SUPPORT_SIZE = len(Support._fields)
+
+
+def support_region(support, toe: float, heel: float, side: float) -> np.ndarray:
+    """Convex hull (CCW, (n, 2), m) of the soles on the ground of a ``support`` vector (:class:`Support`)."""
+    s = Support(*support)
+    corners = []
+    if s.left_down > 0.5:
+        corners.append(sole_polygon((s.left_x, s.left_y), toe, heel, side))
+    if s.right_down > 0.5:
+        corners.append(sole_polygon((s.right_x, s.right_y), toe, heel, side))
+    if not corners:
+        raise ValueError("support: no sole on the ground")
+    return convex_hull(np.vstack(corners))

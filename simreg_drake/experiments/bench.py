@@ -1,0 +1,441 @@
+"""Benchmarks of the pendulum walk and of the full-body model (``simreg-drake bench``).
+
+Every figure is measured in this one process, ``repeats`` times, and shown as
+the median with its min-max spread:
+
+* **walk**: the paper's walk (default config, ``steps`` 6, 10 s simulated) run
+  by :func:`~simreg_drake.models.pendulum.run_walk`; the figure is its ``wall_time``,
+  the simulator loop alone (``Simulator.AdvanceTo`` with the fall monitor
+  and the nine loggers; diagram build, context set-up and log extraction
+  excluded).  It is compared with :func:`bare_walk`, the same control law
+  written as a plain Python loop (the limit a Diagram can approach).
+* **controller tick**: the cost of one 1 kHz tick of the controller systems
+  (plant, monitor and loggers excluded): see :func:`controller_tick_cost`.
+* **full body**: the real-time factor of mighty in full dynamics standing
+  and walking, and the share of its wall time that the MultibodyPlant
+  takes (:func:`time_full_body`).
+* **scaling**: the simulator loop for 10, 20 and 40 s simulated with
+  ``steps`` large enough to keep walking the whole time, and the time to
+  build the Diagram.
+"""
+
+import math
+import statistics
+import sys
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..config import WalkConfig
+from ..core.gait import GaitState
+from ..errors import ConfigError
+from .bare_loop import bare_walk
+
+
+# ----------------------------------------------------------------------------
+# Measurements
+
+
+def _spread(values):
+    """(median, min, max) of a list of numbers."""
+    return statistics.median(values), min(values), max(values)
+
+
+def time_walks(config: WalkConfig, duration_s: float, repeats: int) -> dict:
+    """Wall times (s) of the Diagram's simulator loop, the whole ``run_walk`` and :func:`bare_walk`.
+
+    The Diagram and the bare loop are run alternately, so a change of load on
+    the machine hits both; each repetition gives one ratio.
+    """
+    from ..models.pendulum import run_walk
+    loop, total, bare, ratio = [], [], [], []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        r = run_walk(config, duration_s)
+        total.append(time.perf_counter() - t0)
+        loop.append(r.wall_time)
+        b = bare_walk(config, duration_s)
+        bare.append(b.wall_time)
+        ratio.append(r.wall_time / b.wall_time)
+    return {"loop": loop, "total": total, "bare": bare, "ratio": ratio,
+            "events": (len(r.events), len(b.events)), "fell": (r.fell, b.fell)}
+
+
+def time_floor(config: WalkConfig, duration_s: float, repeats: int) -> dict:
+    """:func:`framework_floor` with as many blocks as the walking Diagram has Python LeafSystems.
+
+    Each repetition also times :func:`bare_walk`, for the floor's ratio to the limit.
+    """
+    from ..models.pendulum import build_walking_diagram
+    n = len(python_leaf_systems(build_walking_diagram(config, with_loggers=False).diagram))
+    floor, ratio = [], []
+    for _ in range(repeats):
+        f = framework_floor(n, duration_s, config.control_period_s)
+        floor.append(f)
+        ratio.append(f / bare_walk(config, duration_s).wall_time)
+    return {"blocks": n, "floor": floor, "ratio": ratio}
+
+
+def python_leaf_systems(system) -> list:
+    """The leaf systems written in Python inside ``system`` (a Diagram), recursively: the Fig. 8 blocks."""
+    from pydrake.systems.framework import Diagram
+    found = []
+    for sub in system.GetSystems():
+        if isinstance(sub, Diagram):
+            found += python_leaf_systems(sub)
+        elif not type(sub).__module__.startswith("pydrake"):
+            found.append(sub)
+    return found
+
+
+def framework_floor(n_blocks: int, duration_s: float, period_s: float = 0.001) -> float:
+    """Wall time (s) of ``n_blocks`` Python LeafSystems that do nothing, simulated ``duration_s`` s.
+
+    The floor of a Diagram with one Python LeafSystem per block: each block
+    has a periodic discrete update every ``period_s`` that reads its input
+    (the previous block's output, a 4-vector of its discrete state) and
+    changes nothing, so a tick costs ``n_blocks`` updates and ``n_blocks -
+    1`` output calcs, each a crossing from Drake's C++ into Python, and
+    no arithmetic.  The walking Diagram crosses about as often a tick
+    (the fall monitor and the polygon cache besides).
+    """
+    from pydrake.systems.analysis import Simulator
+    from pydrake.systems.framework import DiagramBuilder, LeafSystem
+
+    class _Empty(LeafSystem):
+        def __init__(self, with_input):
+            super().__init__()
+            self._x = self.DeclareDiscreteState(4)
+            self.u = self.DeclareVectorInputPort("u", 4) if with_input else None
+            self.DeclareVectorOutputPort("y", 4, self._calc, prerequisites_of_calc={self.xd_ticket()})
+            self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
+
+        def _calc(self, context, output):
+            output.SetFromVector(context.get_discrete_state(self._x).get_value())
+
+        def _update(self, context, discrete_state):
+            if self.u is not None:
+                self.u.Eval(context)
+
+    if isinstance(n_blocks, bool) or not isinstance(n_blocks, int) or n_blocks < 1:
+        raise ConfigError(f"framework_floor n_blocks: must be an integer >= 1, got {n_blocks!r}")
+    builder = DiagramBuilder()
+    blocks = [builder.AddSystem(_Empty(i > 0)) for i in range(n_blocks)]
+    for a, b in zip(blocks, blocks[1:]):
+        builder.Connect(a.get_output_port(), b.get_input_port())
+    simulator = Simulator(builder.Build())
+    simulator.Initialize()
+    t0 = time.perf_counter()
+    simulator.AdvanceTo(duration_s)
+    return time.perf_counter() - t0
+
+
+def controller_tick_cost(config: WalkConfig, sample_times=None, iterations: int = 200) -> dict:
+    """Cost (s) of one 1 kHz tick of all the controller systems together, the plant excluded.
+
+    Method: the walk is simulated (its own Diagram, no loggers) and stopped
+    at ``sample_times`` (default every 0.1 s from 0.05 to 2.95 s: double
+    and single support, stopping, standing).  At each stop, repeatedly:
+    every cache of the context is invalidated (mutable access to the
+    discrete and the continuous state, as a tick does), then
+    ``EvalUniquePeriodicDiscreteUpdate`` of each discrete block (simulated
+    regulator, gait transition, foot-target hold) on its own context
+    computes the tick's updates, which evaluates every controller output
+    they read (desired ZMP and its support polygon cache, support,
+    reference COM, touchdown, foot targets), and the outputs no update
+    reads are evaluated (swing-foot positions, the IP observer's desired
+    COM).  The time of the invalidation alone is subtracted.  The plant's
+    only part is its ``com_state`` output (a 4x4 C++ product).  Returns
+    per-stop medians, split by support phase.  (The Diagram-level
+    ``EvalUniquePeriodicDiscreteUpdate`` is not used: it re-maps every
+    subsystem's events on each call, ~50 us that the Simulator does not
+    spend per tick.)
+    """
+    from pydrake.systems.analysis import Simulator
+
+    from ..models.pendulum import build_walking_diagram
+    from ..sim.run import integration_step
+    from pydrake.systems.analysis import ApplySimulatorConfig, SimulatorConfig
+
+    if sample_times is None:
+        sample_times = [0.05 + 0.1 * i for i in range(30)]
+    walking = build_walking_diagram(config, with_loggers=False)
+    diagram = walking.diagram
+    simulator = Simulator(diagram)
+    context = simulator.get_mutable_context()
+    walking.initialize(context)
+    ApplySimulatorConfig(SimulatorConfig(integration_scheme="runge_kutta3", use_error_control=False,
+                                         max_step_size=integration_step(config)), simulator)
+    simulator.Initialize()
+    swing, obs, gait = walking.system("swing_foot"), walking.system("ip_observer"), walking.system("gait_transition")
+    reg, hold = walking.system("simulated_regulator"), walking.system("foot_target_hold")
+    swing_ctx, obs_ctx, gait_ctx, reg_ctx, hold_ctx = (
+        s.GetMyContextFromRoot(context) for s in (swing, obs, gait, reg, hold))
+    swing_out, obs_out = swing.foot_positions_output, obs.desired_com_output
+    per_stop, phases = [], []
+    clock = time.perf_counter
+    for t in sample_times:
+        simulator.AdvanceTo(t)
+        g = gait.gait_state_output.Eval(gait_ctx)
+        phases.append(GaitState(*g.tolist()).support_label())
+        base, full = [], []
+        for _ in range(iterations):
+            t0 = clock()
+            context.get_mutable_discrete_state()
+            context.get_mutable_continuous_state()
+            t1 = clock()
+            context.get_mutable_discrete_state()
+            context.get_mutable_continuous_state()
+            reg.EvalUniquePeriodicDiscreteUpdate(reg_ctx)
+            gait.EvalUniquePeriodicDiscreteUpdate(gait_ctx)
+            hold.EvalUniquePeriodicDiscreteUpdate(hold_ctx)
+            swing_out.Eval(swing_ctx)
+            obs_out.Eval(obs_ctx)
+            t2 = clock()
+            base.append(t1 - t0)
+            full.append(t2 - t1)
+        per_stop.append(max(0.0, statistics.median(full) - statistics.median(base)))
+    return {"per_stop": per_stop, "phases": phases, "times": list(sample_times)}
+
+
+def time_scaling(durations=(10.0, 20.0, 40.0), repeats: int = 3) -> dict:
+    """Simulator-loop wall time (s) for each simulated duration, walking the whole time.
+
+    ``steps`` is set to a million so the walk never stops (about 0.4 s per
+    step: 100 steps in 40 s).
+    """
+    from ..models.pendulum import run_walk
+    cfg = WalkConfig(steps=1_000_000).validate()
+    out = {d: [] for d in durations}
+    steps = {}
+    for _ in range(repeats):
+        for d in durations:
+            r = run_walk(cfg, d)
+            out[d].append(r.wall_time)
+            steps[d] = (r.summary()["steps"], r.fell)
+    return {"walls": out, "steps": steps}
+
+
+def time_build(config: WalkConfig, repeats: int) -> dict:
+    """Wall times (s) of ``build_walking_diagram`` (with its loggers) and of the simulator set-up."""
+    from pydrake.systems.analysis import Simulator
+
+    from ..models.pendulum import build_walking_diagram
+    build, setup = [], []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        walking = build_walking_diagram(config)
+        t1 = time.perf_counter()
+        simulator = Simulator(walking.diagram)
+        walking.initialize(simulator.get_mutable_context())
+        simulator.Initialize()
+        setup.append(time.perf_counter() - t1)
+        build.append(t1 - t0)
+    return {"build": build, "setup": setup}
+
+
+def plant_alone(config: WalkConfig, duration_s: float) -> float:
+    """Wall time (s) of mighty's MultibodyPlant alone standing ``duration_s`` s: the plant's share.
+
+    The full-body diagram's plant (same step, contact geometry, PD servos),
+    with its desired state fixed at the controller's standing pose and no
+    feed-forward: the cost of the physics with both soles in contact, and
+    nothing in Python.
+    """
+    import warnings
+
+    from pydrake.multibody.tree import JointActuatorIndex
+    from pydrake.systems.analysis import Simulator
+    from pydrake.systems.framework import DiagramBuilder
+
+    from ..models.mighty_replay import ik_observer_for
+    from ..plants.full_body import add_mighty_dynamic_plant
+    builder = DiagramBuilder()
+    plant, _, instance = add_mighty_dynamic_plant(builder, config.full_body, config.mighty_urdf)
+    diagram = builder.Build()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        q0 = ik_observer_for(config).initial_positions()
+    simulator = Simulator(diagram)
+    pc = plant.GetMyMutableContextFromRoot(simulator.get_mutable_context())
+    plant.SetPositions(pc, q0)
+    joints = [plant.get_joint_actuator(JointActuatorIndex(i)).joint() for i in range(plant.num_actuators())]
+    desired = np.concatenate([[q0[j.position_start()] for j in joints], np.zeros(len(joints))])
+    plant.get_desired_state_input_port(instance).FixValue(pc, desired)
+    plant.get_actuation_input_port(instance).FixValue(pc, np.zeros(plant.num_actuated_dofs(instance)))
+    simulator.Initialize()
+    t0 = time.perf_counter()
+    simulator.AdvanceTo(duration_s)
+    return time.perf_counter() - t0
+
+
+def time_full_body(repeats: int, stand_s: float = 3.0, walk_s: float = 1.6) -> dict:
+    """The full-body mighty run: real-time factors standing and walking, and the plant's share.
+
+    ``stand``: :func:`~simreg_drake.models.mighty_dynamic.mighty_dynamic_walk_config` with
+    no steps for ``stand_s``; ``walk``: its walk for ``walk_s`` (1.6 s: the
+    first two steps).  Wall
+    times are the simulator loops (``wall_time``); the plant's share is
+    :func:`plant_alone` over the standing run's loop (the rest is the
+    controller's Python systems, the IK, the sensors and the loggers).
+    ``floor_rtf``: the real-time factor of the plant alone plus
+    :func:`framework_floor` with as many empty blocks as the full-body
+    Diagram has Python LeafSystems (``floor_blocks``), the best a Diagram
+    of this shape could do with free arithmetic.
+    """
+    import dataclasses
+    import warnings
+
+    from ..models.mighty_dynamic import (build_mighty_dynamic_diagram, mighty_dynamic_walk_config,
+                                         run_mighty_dynamic_walk)
+    base = mighty_dynamic_walk_config()
+    stand_cfg = dataclasses.replace(base, steps=0).validate()
+    out = {"stand_rtf": [], "walk_rtf": [], "plant_share": [], "plant_rtf": [], "walk_steps": [],
+           "floor_rtf": []}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        out["floor_blocks"] = len(python_leaf_systems(build_mighty_dynamic_diagram(base, with_loggers=False).diagram))
+    for _ in range(repeats):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            stand = run_mighty_dynamic_walk(stand_cfg, stand_s)
+            walk = run_mighty_dynamic_walk(base, walk_s)
+        plant = plant_alone(base, stand_s)
+        out["stand_rtf"].append(stand.sim_time / stand.wall_time)
+        out["walk_rtf"].append(walk.sim_time / walk.wall_time)
+        out["plant_rtf"].append(stand_s / plant)
+        out["plant_share"].append(plant / stand.wall_time)
+        out["walk_steps"].append((walk.summary()["steps"], walk.fell))
+        out["floor_rtf"].append(stand_s / (plant + framework_floor(out["floor_blocks"], stand_s,
+                                                                   base.control_period_s)))
+    return out
+
+
+# ----------------------------------------------------------------------------
+# The table
+
+
+@dataclass
+class BenchRow:
+    figure: str
+    values: list
+    unit: str
+    scale: float = 1.0
+    target: str = ""
+
+    def cells(self):
+        med, lo, hi = _spread(self.values)
+        f = _fmt(self.scale)
+        return [self.figure, f(med), f"{f(lo)} - {f(hi)}", self.unit, self.target]
+
+
+def _fmt(scale):
+    def f(v):
+        v = v * scale
+        if v >= 100:
+            return f"{v:.0f}"
+        if v >= 10:
+            return f"{v:.1f}"
+        return f"{v:.2f}" if v >= 1 else f"{v:.3f}"
+    return f
+
+
+def run_bench(repeats: int = 5, walk_duration_s: float = 10.0, scaling=(10.0, 20.0, 40.0),
+              tick_iterations: int = 200, out=None, full_body=(3.0, 1.6)) -> list:
+    """Measures every figure of the module docstring and prints the table to ``out`` (stdout).
+
+    ``full_body``: (standing, walking) simulated seconds of the full-body
+    figures, or None to leave them out.
+    """
+    import platform
+    out = out or sys.stdout
+    cfg = WalkConfig(steps=6).validate()
+    rows = []
+    print(f"simreg-drake bench: pendulum walk, {repeats} repetition(s) per figure in this process; "
+          f"median and min - max (Python {platform.python_version()}, drake "
+          f"{_drake_version()}, {_cpus()} CPU(s))", file=out, flush=True)
+    walks = time_walks(cfg, walk_duration_s, repeats)
+    d = f"{walk_duration_s:g} s"
+    rows.append(BenchRow(f"walk {d}: Diagram, simulator loop alone", walks["loop"], "s"))
+    rows.append(BenchRow(f"walk {d}: bare Python loop (the limit)", walks["bare"], "s"))
+    rows.append(BenchRow("  ratio Diagram / bare loop", walks["ratio"], "x", target="<= 3"))
+    rows.append(BenchRow(f"walk {d}: run_walk total (build + loop + logs)", walks["total"], "s"))
+    floor = time_floor(cfg, walk_duration_s, repeats)
+    rows.append(BenchRow(f"floor: {floor['blocks']} empty Python blocks at 1 kHz, {d}", floor["floor"], "s"))
+    rows.append(BenchRow("  ratio floor / bare loop", floor["ratio"], "x"))
+    tick = controller_tick_cost(cfg, iterations=tick_iterations) if tick_iterations else None
+    if tick:
+        rows.append(BenchRow("controller tick, all states", tick["per_stop"], "us", 1e6, "<= 150 us"))
+        for label in ("double", "left", "right"):
+            vals = [v for v, p in zip(tick["per_stop"], tick["phases"]) if p == label]
+            if vals:
+                name = "double support" if label == "double" else f"single support ({label} pivot)"
+                rows.append(BenchRow(f"  in {name}, {len(vals)} state(s)", vals, "us", 1e6))
+    scale = time_scaling(scaling, repeats) if scaling else None
+    if scale:
+        for dur, walls in scale["walls"].items():
+            rows.append(BenchRow(f"walking {dur:g} s (steps 1e6: never stops)", walls, "s"))
+        for dur, walls in scale["walls"].items():
+            rows.append(BenchRow(f"  per simulated second, {dur:g} s run", [w / dur for w in walls], "ms", 1e3))
+    build = time_build(cfg, repeats)
+    rows.append(BenchRow("diagram build (build_walking_diagram)", build["build"], "ms", 1e3))
+    rows.append(BenchRow("simulator set-up (Simulator + Initialize)", build["setup"], "ms", 1e3))
+
+    body = time_full_body(repeats, *full_body) if full_body else None
+    if body:
+        rows.append(BenchRow(f"full body (mighty-dynamic): standing {full_body[0]:g} s, real-time factor",
+                             body["stand_rtf"], "x", target=">= 1"))
+        rows.append(BenchRow(f"  walking, first {full_body[1]:g} s, real-time factor", body["walk_rtf"], "x",
+                             target=">= 1"))
+        rows.append(BenchRow("  MultibodyPlant alone standing, real-time factor", body["plant_rtf"], "x"))
+        rows.append(BenchRow("  plant share of the standing run's wall time", body["plant_share"], "%", 100.0))
+        rows.append(BenchRow("  the rest (Python systems, IK, sensors, loggers)",
+                             [1.0 - v for v in body["plant_share"]], "%", 100.0))
+        rows.append(BenchRow(f"  floor: plant alone + {body['floor_blocks']} empty Python blocks, real-time factor",
+                             body["floor_rtf"], "x"))
+
+    table = [["figure", "median", "min - max", "unit", "target"]] + [r.cells() for r in rows]
+    widths = [max(len(row[i]) for row in table) for i in range(5)]
+    for i, row in enumerate(table):
+        print("  ".join(c.ljust(w) if j in (0, 3, 4) else c.rjust(w) for j, (c, w) in enumerate(zip(row, widths)))
+              .rstrip(), file=out)
+        if i == 0:
+            print("  ".join("-" * w for w in widths), file=out)
+    ev_d, ev_b = walks["events"]
+    print(f"\nwalk: default config with steps 6; the Diagram is timed on Simulator.AdvanceTo alone (fixed-step "
+          f"RK3, fall monitor, 9 loggers); the bare loop (simreg_drake.experiments.bare_loop.bare_walk) runs the same control "
+          f"law at the same 1 kHz tick in plain Python floats, integrating the pendulum and the foot filters "
+          f"exactly; both logged the same signals and found {ev_d} / {ev_b} lift-offs and touchdowns.", file=out)
+    print(f"floor: simreg_drake.experiments.bench.framework_floor, {floor['blocks']} Python LeafSystems (as many as the walking "
+          f"Diagram has) that only read their input in a 1 kHz update: what one Python LeafSystem per block "
+          f"costs before any arithmetic; the Diagram's ratio cannot go below the floor's.", file=out)
+    if tick:
+        print("controller tick: at each of the stops of the walk, caches invalidated, then "
+              "EvalUniquePeriodicDiscreteUpdate of the regulator, the gait transition and the target hold "
+              "(and so every output they read) plus the swing-foot and IP-observer outputs, minus the "
+              "invalidation alone (see simreg_drake.experiments.bench.controller_tick_cost).", file=out)
+    if scale:
+        st = ", ".join(f"{d:g} s: {s[0]} steps{' FELL' if s[1] else ''}" for d, s in scale["steps"].items())
+        print(f"scaling: steps = 1e6 so the robot walks the whole run ({st}).", file=out)
+    if body:
+        print("full body: simreg_drake.experiments.bench.time_full_body; the plant alone is the same MultibodyPlant (1 ms, "
+              "SAP, 8 contact spheres, PD servos) standing with fixed desired joint states "
+              "(simreg_drake.experiments.bench.plant_alone).", file=out)
+    return rows
+
+
+def _cpus():
+    import os
+    try:
+        return len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):
+        return os.cpu_count() or 1
+
+
+def _drake_version():
+    from importlib.metadata import PackageNotFoundError, version
+    try:
+        return version("drake")
+    except PackageNotFoundError:
+        return "?"

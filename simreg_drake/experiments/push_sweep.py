@@ -1,0 +1,158 @@
+"""Push sweeps: per controller, direction and phase, the largest impulse survived (bisection frontiers)."""
+
+import csv
+import math
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..config import WalkConfig
+from ..core.push import Push
+from ..errors import ConfigError, SimregError
+from ..sim.outputs import atomic_write
+from .executors import run_trials
+from .trials import TrialSpec, check_controller, nominal_result, sweep_spec
+
+PUSH_DURATION_S = 0.1
+"""Duration of the sweeps' pushes (s): force = impulse / this."""
+PHASES = ("double", "early", "mid", "late")
+"""Sweep phases: the middle of the double support before the sweep's step, and 20 / 50 / 80 % of that
+step's single support."""
+PHASE_FRACTIONS = {"early": 0.2, "mid": 0.5, "late": 0.8}
+SWEEP_STEP = 2
+"""The sweep pushes during the second step (1-based): the walk is under way, far from its stop."""
+DEFAULT_TOLERANCE_NS = 0.02
+"""Bisection stops when the bracket [survived, fell] is narrower than this (N s)."""
+DEFAULT_MAX_IMPULSE_NS = 10.0
+"""Bisection's upper bound (N s); a cell that survives it is reported at the bound (``at_bound``)."""
+
+
+def push_phase_times(events, config: WalkConfig, step: int = SWEEP_STEP) -> dict:
+    """Push start times (s) of :data:`PHASES` from a run's events, rounded to the control tick.
+
+    ``double``: the middle of the double support before step ``step``
+    (1-based); ``early`` / ``mid`` / ``late``: 20 / 50 / 80 % of that
+    step's single support.
+    """
+    lifts = [e["t"] for e in events if e["event"] == "liftoff"]
+    downs = [e["t"] for e in events if e["event"] == "touchdown"]
+    if len(lifts) < step or len(downs) < step or step < 1:
+        raise SimregError(f"push sweep: the undisturbed walk has {len(downs)} steps, the sweep pushes during "
+                          f"step {step}")
+    t_lift, t_down = lifts[step - 1], downs[step - 1]
+    t_before = downs[step - 2] if step >= 2 else 0.0
+    T = config.control_period_s
+    times = {"double": 0.5 * (t_before + t_lift)}
+    times.update({p: t_lift + f * (t_down - t_lift) for p, f in PHASE_FRACTIONS.items()})
+    return {p: round(t / T) * T for p, t in times.items()}
+
+
+@dataclass
+class FrontierCell:
+    controller: str
+    direction_deg: float
+    phase: str
+    t_s: float
+    lo: float = 0.0
+    hi: float = DEFAULT_MAX_IMPULSE_NS
+    at_bound: bool = False
+    trials: int = 0
+
+
+def push_sweep(model: str, controllers, executor, *, config: WalkConfig | None = None, directions: int | None = None,
+               phases=PHASES, max_impulse_ns: float = DEFAULT_MAX_IMPULSE_NS,
+               tolerance_ns: float = DEFAULT_TOLERANCE_NS, duration_s: float | None = None,
+               progress=print) -> list[dict]:
+    """The push-recovery frontier: per controller, direction and phase, the largest impulse survived.
+
+    Bisection on the impulse (N s) of a :data:`PUSH_DURATION_S` push, in
+    [0, ``max_impulse_ns``], until the bracket is narrower than
+    ``tolerance_ns``; the reported impulse is the bracket's survived end
+    (a lower bound within ``tolerance_ns`` of the threshold, assuming
+    survival is monotone in the impulse).  A cell that survives
+    ``max_impulse_ns`` is reported there with ``at_bound``.  All cells
+    advance together, each round's trials in parallel on ``executor``.
+    Returns rows ``controller, direction_deg, phase, t_s, max_impulse_ns,
+    max_delta_v_mps, at_bound, trials``.
+    """
+    spec = sweep_spec(model)
+    config = (config or spec.trial_preset()).validate()
+    controllers = [spec.check_controller(check_controller(c)) for c in controllers]
+    n_dir = spec.sweep_directions if directions is None else directions
+    if isinstance(n_dir, bool) or not isinstance(n_dir, int) or not 1 <= n_dir <= 360:
+        raise ConfigError(f"--directions: must be an integer from 1 to 360, got {n_dir!r}")
+    for name, v in (("--max-impulse", max_impulse_ns), ("--tolerance", tolerance_ns)):
+        if not (math.isfinite(v) and v > 0):
+            raise ConfigError(f"{name}: must be > 0 N s, got {v}")
+    for p in phases:
+        if p not in PHASES:
+            raise ConfigError(f"--phases: each must be one of {PHASES}, got {p!r}")
+    duration = spec.trial_duration_s if duration_s is None else duration_s
+    nominal = nominal_result(model, config, duration)
+    times = push_phase_times(nominal.events, config)
+    mass = spec.pushed_mass_kg(config)
+
+    def trial(cell, impulse):
+        push = Push.from_impulse(cell.t_s, impulse, cell.direction_deg, PUSH_DURATION_S)
+        return TrialSpec(model, cell.controller, config, (push,), duration_s=duration)
+
+    # Round 0: the undisturbed walk of each controller must itself survive.
+    base = run_trials(executor, [TrialSpec(model, c, config, (), duration_s=duration) for c in controllers])
+    for c, o in zip(controllers, base):
+        if not o.survived:
+            raise SimregError(f"push sweep: the undisturbed {c} walk does not survive ({o}); no frontier")
+    cells = [FrontierCell(c, 360.0 * k / n_dir, p, times[p], 0.0, max_impulse_ns)
+             for c in controllers for k in range(n_dir) for p in phases]
+    # Round 1: the upper bound.
+    outs = run_trials(executor, [trial(cell, cell.hi) for cell in cells])
+    for cell, o in zip(cells, outs):
+        cell.trials += 1
+        if o.survived:
+            cell.lo, cell.at_bound = cell.hi, True
+    rounds = max(0, math.ceil(math.log2(max_impulse_ns / tolerance_ns)))
+    start = time.perf_counter()
+    for r in range(rounds):
+        open_cells = [c for c in cells if c.hi - c.lo > tolerance_ns]
+        if not open_cells:
+            break
+        mids = [0.5 * (c.lo + c.hi) for c in open_cells]
+        outs = run_trials(executor, [trial(c, m) for c, m in zip(open_cells, mids)])
+        for c, m, o in zip(open_cells, mids, outs):
+            c.trials += 1
+            if o.survived:
+                c.lo = m
+            else:
+                c.hi = m
+        if progress is not None:
+            progress(f"push-sweep: bisection round {r + 1}/{rounds}, {len(open_cells)} trials, "
+                     f"{time.perf_counter() - start:.1f} s")
+    return [{"controller": c.controller, "direction_deg": c.direction_deg, "phase": c.phase, "t_s": c.t_s,
+             "max_impulse_ns": c.lo, "max_delta_v_mps": c.lo / mass, "at_bound": c.at_bound, "trials": c.trials}
+            for c in cells]
+
+
+FRONTIER_COLUMNS = ("controller", "direction_deg", "phase", "max_impulse_ns", "max_delta_v_mps", "t_s",
+                    "at_bound", "trials")
+
+
+def write_frontier_csv(rows, path: Path) -> None:
+    def write(f):
+        w = csv.writer(f)
+        w.writerow(FRONTIER_COLUMNS)
+        for r in rows:
+            w.writerow([r["controller"], f"{r['direction_deg']:g}", r["phase"], f"{r['max_impulse_ns']:.4f}",
+                        f"{r['max_delta_v_mps']:.5f}", f"{r['t_s']:.4f}", int(r["at_bound"]), r["trials"]])
+    atomic_write(Path(path), write)
+
+
+def frontier_ratios(rows) -> list[dict]:
+    """Per direction and phase: simreg's and zmp-preview's impulse and their ratio (inf when the baseline's is 0)."""
+    by = {(r["controller"], r["direction_deg"], r["phase"]): r["max_impulse_ns"] for r in rows}
+    out = []
+    for (c, d, p), v in by.items():
+        if c != "simreg" or ("zmp-preview", d, p) not in by:
+            continue
+        b = by[("zmp-preview", d, p)]
+        out.append({"direction_deg": d, "phase": p, "simreg_ns": v, "zmp_preview_ns": b,
+                    "ratio": v / b if b > 0 else math.inf})
+    return out

@@ -1,0 +1,128 @@
+"""The controller of the paper's Fig. 8: its blocks added to a Diagram and wired to a plant's ports."""
+
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import ZeroOrderHold
+
+from ..blocks.foot_planner import FootPlanner
+from ..blocks.gait_transition import GaitTransition
+from ..blocks.ip_observer import IpObserver, connect_desired_zmp
+from ..blocks.low_pass_filter import FootTargetFilter
+from ..blocks.simulated_regulator import SimulatedRegulator
+from ..blocks.swing_foot import SwingFootTrajectory
+from ..blocks.zmp_saturator import ZmpSaturator
+from ..config import WalkConfig
+from ..extensions.bounded_swing import BoundedFootTrajectory
+
+#: Ports logged every control tick by the model factories, as (log name, system name, output port
+#: name; None for the system's only port).  The ``plant`` entry is the model's measured COM state.
+LOGGED_PORTS = (
+    ("reference_com", "gait_transition", "reference_com"),
+    ("com_state", "plant", "com_state"),
+    ("simulated_zmp", "simulated_regulator", "simulated_zmp"),
+    ("desired_zmp", "zmp_saturator", "desired_zmp"),
+    ("foot_targets", "foot_target_hold", None),
+    ("foot_positions", "swing_foot", "foot_positions"),
+    ("gait_state", "gait_transition", "gait_state"),
+    ("support", "gait_transition", "support"),
+    ("desired_com_state", "ip_observer", "desired_com_state"),
+)
+
+
+def add_walking_controller(builder: DiagramBuilder, config: WalkConfig, com_state_port, zmp_input_port,
+                           observer_zmp_offset_port=None, *, contact_touchdown_theta: float = 1.0) -> dict:
+    """Adds the controller blocks of Fig. 8 and wires them to a plant's ports.
+
+    ``config`` is a validated :class:`~simreg_drake.config.WalkConfig`; each
+    block gets the fields it uses.  ``com_state_port`` is an output [x, y,
+    xdot, ydot] of the measured COM; ``zmp_input_port`` the plant input that
+    realises the desired ZMP (or None).  ``observer_zmp_offset_port``
+    (beyond the paper, the full-body model's momentum compensation; None
+    for the paper): an output (2, m) added to the desired ZMP that drives
+    the IP observer only, in a Drake ``Adder`` named ``observer_zmp``.
+    ``contact_touchdown_theta``: the swing progress from which the gait
+    transition's ``foot_contact`` input (left unconnected here; the full
+    body connects it) lands the foot.
+    Returns a dict of the added systems by name: ``simulated_regulator``,
+    ``zmp_saturator``, ``gait_transition``, ``foot_planner``,
+    ``foot_target_hold``, ``foot_filter``, ``swing_foot``, ``ip_observer``.
+    """
+    c = config
+    s = {}
+    s["simulated_regulator"] = builder.AddNamedSystem("simulated_regulator", SimulatedRegulator(
+        omega2=c.omega2, poles_x=c.poles_x, poles_y=c.poles_y, period_s=c.control_period_s,
+        initial_zmp_m=c.initial_com_m))
+    s["zmp_saturator"] = builder.AddNamedSystem("zmp_saturator", ZmpSaturator(c.sole))
+    s["gait_transition"] = builder.AddNamedSystem("gait_transition", GaitTransition(
+        sole=c.sole, stride_m=c.stride_m, r=c.r, steps=c.steps, initial_feet=c.initial_feet,
+        first_swing_foot=c.first_swing_foot, modified_reading=c.reading == "modified",
+        settle_speed_mps=c.settle_speed_mps, period_s=c.control_period_s,
+        contact_touchdown_theta=contact_touchdown_theta))
+    s["foot_planner"] = builder.AddNamedSystem("foot_planner", FootPlanner(
+        c.foot_location, land_on_circle=c.land_on_circle))
+    # The planner's output is sampled like every other controller signal, so
+    # the continuous filters see a piecewise-constant input.
+    s["foot_target_hold"] = builder.AddNamedSystem("foot_target_hold", ZeroOrderHold(c.control_period_s, 4))
+    if c.foot_max_speed_mps > 0.0:
+        # Beyond the paper (config ``foot_max_speed_mps``): a bounded trajectory replaces the filter.
+        s["foot_filter"] = builder.AddNamedSystem("foot_filter", BoundedFootTrajectory(
+            c.control_period_s, c.foot_max_speed_mps, c.foot_max_accel_mps2, 4))
+    else:
+        s["foot_filter"] = builder.AddNamedSystem("foot_filter", FootTargetFilter(c.filter_tau_s, 4))
+    s["swing_foot"] = builder.AddNamedSystem("swing_foot", SwingFootTrajectory(c.swing_height_m, c.swing_profile))
+    s["ip_observer"] = builder.AddNamedSystem("ip_observer", IpObserver(
+        gravity_mps2=c.gravity_mps2, com_height_m=c.com_height_m,
+        observer_bandwidth_radps=c.observer_bandwidth_radps, initial_com_m=c.initial_com_m))
+
+    reg, sat, gait = s["simulated_regulator"], s["zmp_saturator"], s["gait_transition"]
+    plan, hold, filt, swing, obs = (s[n] for n in ("foot_planner", "foot_target_hold", "foot_filter",
+                                                   "swing_foot", "ip_observer"))
+    for port in (reg.com_state_input, gait.com_state_input, plan.com_state_input, obs.com_state_input):
+        builder.Connect(com_state_port, port)
+    builder.Connect(gait.reference_com_output, reg.reference_com_input)
+    builder.Connect(gait.touchdown_output, reg.touchdown_input)
+    builder.Connect(gait.support_output, sat.support_input)
+    builder.Connect(reg.simulated_zmp_output, sat.simulated_zmp_input)
+    builder.Connect(reg.simulated_zmp_output, plan.simulated_zmp_input)
+    for port in (reg.desired_zmp_input, gait.desired_zmp_input, plan.desired_zmp_input):
+        builder.Connect(sat.desired_zmp_output, port)
+    adder = connect_desired_zmp(builder, obs, sat.desired_zmp_output, observer_zmp_offset_port)
+    if adder is not None:
+        s["observer_zmp"] = adder
+    if zmp_input_port is not None:
+        builder.Connect(sat.desired_zmp_output, zmp_input_port)
+    builder.Connect(gait.gait_state_output, plan.gait_state_input)
+    builder.Connect(gait.gait_state_output, swing.gait_state_input)
+    builder.Connect(plan.foot_targets_output, hold.get_input_port())
+    builder.Connect(hold.get_output_port(), filt.foot_targets_input)
+    for port in (gait.filtered_foot_positions_input, plan.filtered_foot_positions_input,
+                 swing.filtered_foot_positions_input):
+        builder.Connect(filt.filtered_foot_positions_output, port)
+    return s
+
+
+def controller_outputs(systems: dict) -> dict:
+    """Either controller's output ports by role: ``desired_com`` (3, m, for the IK), ``foot_positions``
+    (6, m), ``support`` (6), ``gait_state``, ``desired_zmp`` (2, m).
+
+    ``systems`` as returned by :func:`add_walking_controller` or
+    :func:`~simreg_drake.baseline.controller.add_zmp_preview_controller`.
+    """
+    if "scheduled_gait" in systems:
+        gait = feet = systems["scheduled_gait"]
+    else:
+        gait, feet = systems["gait_transition"], systems["swing_foot"]
+    return {"desired_com": systems["ip_observer"].desired_com_output,
+            "foot_positions": feet.foot_positions_output,
+            "support": gait.support_output,
+            "gait_state": gait.gait_state_output,
+            "desired_zmp": systems["zmp_saturator"].desired_zmp_output}
+
+
+def initialize_feet(walking, context) -> None:
+    """Puts the foot-target hold and the foot filter at rest on the initial feet (their default is 0)."""
+    (lx, ly), (rx, ry) = walking.config.initial_feet
+    feet = [lx, ly, rx, ry]
+    f = walking.system("foot_filter")
+    f.set_steady_output(walking.diagram.GetMutableSubsystemContext(f, context), feet)
+    hold = walking.system("foot_target_hold")
+    walking.diagram.GetMutableSubsystemContext(hold, context).SetDiscreteState(feet)

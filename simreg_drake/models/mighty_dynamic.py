@@ -1,0 +1,404 @@
+"""mighty in Drake's full dynamics: the simulated regulator closing its loop on a MultibodyPlant.
+
+The paper replays its walk kinematically ("the fullbody dynamics is not
+considered"); here mighty's MultibodyPlant, with ground contact and
+PD-servoed joints within their stall torques, is the plant, and the
+controller reads back what the plant measures.
+
+Status: standing, and the 20 steps of :func:`mighty_dynamic_walk_config`
+with their stop, work; strides of 0.08 m and more fall (docs/full_body.md).
+``simreg-drake walk --model mighty-dynamic`` runs it.
+
+Loop (every control tick, 1 kHz):
+
+* ``com_estimator`` gives the measured COM state of the plant; the simulated
+  regulator, the transitions and the foot planner feed back on it (as they
+  feed back on the pendulum's state in the paper's simulation);
+* the IP observer integrates the pendulum driven by the desired ZMP and is
+  pulled toward the measured COM (``observer_bandwidth_radps``): its output,
+  the desired COM, is what the IK follows, so the model and the measurement
+  are reconciled there; with ``full_body.momentum_compensation`` the ZMP
+  driving it is offset by the angular momentum of the desired motion;
+* ``ik_observer`` turns the desired COM and feet into joint angles;
+  ``joint_targets`` picks the 20 joint angles, ``joint_state_targets``
+  (Drake's ``StateInterpolatorWithDiscreteDerivative``) adds their rates,
+  and the plant's PD-controlled actuators track them, each within its
+  effort limit (the URDF's stall torque); with ``full_body.feedforward``
+  ``feedforward`` (:class:`~simreg_drake.extensions.feedforward.InverseDynamicsFeedForward`) adds the inverse
+  dynamics of the desired motion through the actuation input;
+* ``contact_zmp`` measures the ZMP (centre of pressure of the contact
+  forces) and which feet touch the ground; the gait transition lands the
+  swinging foot on contact (``full_body.contact_touchdown_theta``);
+* beyond the paper, ``foot_force_control`` (with
+  ``full_body.force_difference_gain_m_per_ns``) moves the soles' height
+  targets so the weight splits in double support as the desired ZMP asks,
+  and ``stance_feedback`` (with ``full_body.stance_feedback``) corrects
+  the swinging sole's target by the stance sole's measured offset, both
+  between the controller's foot positions and the IK.
+
+The plant: :func:`~simreg_drake.plants.full_body.add_mighty_dynamic_plant`.
+"""
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from pydrake.geometry import Meshcat, MeshcatVisualizer, Role
+from pydrake.multibody.meshcat import ContactVisualizer, ContactVisualizerParams
+from pydrake.multibody.tree import JointActuatorIndex
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import MatrixGain, Multiplexer, StateInterpolatorWithDiscreteDerivative
+
+from ..baseline.controller import ZMP_PREVIEW_LOGGED_PORTS, add_zmp_preview_controller
+from ..config import WalkConfig
+from ..errors import ConfigError
+from ..extensions.feedforward import InverseDynamicsFeedForward
+from ..extensions.foot_force_control import FootForceDifferenceControl
+from ..extensions.stance_feedback import StanceFootFeedback
+from ..plants import mighty
+from ..plants.com_estimator import ComEstimator
+from ..plants.contact_zmp import ContactZmpSensor
+from ..plants.full_body import add_mighty_dynamic_plant
+from ..plants.push import PushSpatialForce
+from ..sim.diagram import WalkingDiagram, add_port_loggers
+from ..sim.results import FullBodyResult, WalkResult
+from ..sim.run import simulate_walking
+from ..viz.markers import PushArrow, WalkMarkers, connect_walk_markers
+from ..viz.recording import recording, set_walk_camera, visualizer_params
+from .controller import LOGGED_PORTS, add_walking_controller, controller_outputs, initialize_feet
+from .mighty_replay import (IK_RESIDUAL_LOGGED_PORTS, ik_observer_for, mighty_walk_config, validate_mighty_config,
+                            walk_length_m)
+
+#: Extra ports logged by the full-body diagram: (log name, system name, port name).
+FULL_BODY_LOGGED_PORTS = (
+    ("measured_zmp", "contact_zmp", "measured_zmp"),
+    ("foot_normal_forces", "contact_zmp", "foot_normal_forces"),
+    ("com_position", "com_estimator", "com_position"),
+)
+
+
+def mighty_dynamic_walk_config() -> WalkConfig:
+    """:func:`~simreg_drake.models.mighty_replay.mighty_walk_config` for mighty in Drake's full dynamics
+    (``full_body``); 20 steps.
+
+    Beyond the paper, each for a reason the kinematic replay does not see:
+
+    * the soles the controller knows (``sole_*``: 0.04 m to the toe,
+      0.035 m to the heel, 0.03 m to each side) lie inside mighty's real
+      sole (0.0564 / 0.0426 / 0.036 m, which carries the contact): the
+      paper's walk rides the desired ZMP on the sole's edge, where a real
+      foot starts to roll, and 4 cm ahead of the ankle is what mighty's
+      left ankle-pitch motor (2.8 N m stall in the model data) can still
+      hold under the robot's weight (2.2 N m);
+    * stride 0.07 m: at 0.1 m the COM runs more than 0.116 m ahead of
+      the rear foot before it can lift, out of the rear leg's reach;
+    * the swing foot follows a speed- and acceleration-bounded trajectory
+      (0.6 m/s, 3 m/s^2: the swinging leg, 22 % of the mass, then shifts
+      the ZMP of the whole-body motion by about 1.5 cm, against 7 cm with
+      the paper's filter), with the ``box`` height profile (1.5 cm), and is
+      drawn along once it trails the COM by 1 cm.  It crosses the landing
+      circle of eq. (10) as the paper's foot does: brought to rest on it
+      (``land_on_circle``) the foot lands later every step and the pendulum
+      walk itself speeds up until it falls at its seventh step, where this
+      one walks 20 steps and stops;
+    * the servos get inverse-dynamics feed-forward (which keeps the soles'
+      centres of pressure within what mighty's feet and ankle motors can
+      take) and the IP observer compensates the swinging leg's angular
+      momentum;
+    * the loop closes on the plant's contact and forces as well as on its
+      COM: the swinging foot lands when it touches the ground once theta
+      >= 0.8 (it meets the ground some 12 ms before theta = 1, still
+      moving), foot force difference control shares the weight between
+      the soles in double support as the desired ZMP asks (the real ZMP
+      lagged the desired one there by 3 - 16 mm on average, speeding the
+      COM up), and the swinging
+      sole's target is corrected by the stance sole's measured offset
+      (the feet landed 0.7 mm short each step, and the offsets added up);
+    * the IP observer's pull toward the measured COM is 1.5 rad/s (with
+      the first two of these pieces, at 3 rad/s the 20 steps fell at the
+      16th, at 2 rad/s in the stop).
+
+    The paper's gait parameters (r, poles) are kept.  It stands, walks its
+    20 steps and stops, every landing within 5 mm of its footprint
+    (docs/full_body.md).
+    """
+    base = mighty_walk_config()
+    return dataclasses.replace(
+        base, steps=20, stride_m=0.07, sole_toe_m=0.04, sole_heel_m=0.035, sole_side_m=0.03,
+        max_foot_lag_m=0.01, swing_height_m=0.015, swing_profile="box", foot_max_speed_mps=0.6,
+        foot_max_accel_mps2=3.0, land_on_circle=False, observer_bandwidth_radps=1.5,
+        full_body=dataclasses.replace(base.full_body, feedforward=True, momentum_compensation=True,
+                                      contact_touchdown_theta=0.8, force_difference_gain_m_per_ns=3e-4,
+                                      stance_feedback=True)).validate()
+
+
+@dataclass
+class FullBodyDiagram(WalkingDiagram):
+    """A walking diagram whose plant is mighty's MultibodyPlant (``plant``)."""
+
+    plant: object = None
+    scene_graph: object = None
+    model_instance: object = None
+    meshcat: object = None
+    visualizer: object = None
+    com_source: str = "com_estimator"
+    controller: str = "simreg"
+    initial_positions: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    standing_torso_height_m: float = 0.0
+
+    def initialize(self, context) -> None:
+        """Feet filters at rest, the plant standing in the IK's initial pose, servo targets on it."""
+        if self.controller == "simreg":  # the baseline's scheduled feet start at rest by default
+            initialize_feet(self, context)
+        q0 = self.initial_positions
+        self.plant.SetPositions(self.plant.GetMyMutableContextFromRoot(context), q0)
+        interp = self.system("joint_state_targets")
+        select = self.system("joint_targets")
+        interp.set_initial_position(interp.GetMyMutableContextFromRoot(context), select.D() @ q0)
+
+
+def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = None, *,
+                                 log_period_s: float | None = None, with_loggers: bool = True,
+                                 controller: str = "simreg", schedule=None,
+                                 horizon_s: float | None = None) -> FullBodyDiagram:
+    """The controller of Fig. 8 walking mighty's MultibodyPlant (see the module docstring).
+
+    Systems: ``plant`` (MultibodyPlant, discrete ``full_body.time_step_s``),
+    ``scene_graph``, ``com_estimator``, ``contact_zmp``, the controller
+    blocks of :func:`~simreg_drake.models.controller.add_walking_controller`,
+    ``ik_observer``, ``joint_targets``, ``joint_state_targets``, and as
+    configured ``feedforward``, ``stance_feedback``, ``foot_force_control``;
+    with a Meshcat also ``meshcat_visualizer``, ``contact_visualizer`` (contact
+    forces as arrows), ``markers`` and ``push_arrow`` (the push force, an
+    arrow at the pushed point).  Loggers as in the pendulum diagram
+    plus the IK's, the measured ZMP, the feet's normal forces, the COM
+    position, the plant state and the net actuation (``log_<name>``).
+    ``controller`` ``zmp-preview`` replaces the simulated regulator's blocks
+    by the time-slaved baseline of
+    :func:`~simreg_drake.baseline.controller.add_zmp_preview_controller` on
+    ``schedule`` (planned over ``horizon_s`` s), wired to the same IK,
+    feed-forward and servos (no markers).
+    ``push_force`` (:class:`~simreg_drake.plants.push.PushSpatialForce`)
+    pushes the torso at its centre of mass through the plant's applied
+    spatial force input; set the pushes per context
+    (``simulate_walking(..., pushes=...)``).
+    """
+    validate_mighty_config(config)
+    fb = config.full_body
+    builder = DiagramBuilder()
+    plant, scene_graph, instance = add_mighty_dynamic_plant(builder, fb, config.mighty_urdf)
+
+    torso = plant.GetBodyByName(mighty.TORSO_BODY)
+    push = builder.AddNamedSystem("push_force", PushSpatialForce(torso.index(), torso.default_com()))
+    builder.Connect(push.spatial_forces_output, plant.get_applied_spatial_force_input_port())
+    # The soles' positions cost two poses a tick: measured only for the stance correction that reads them.
+    sole_frames = ([plant.GetFrameByName(mighty.SOLE_FRAMES[side], instance) for side in ("left", "right")]
+                   if fb.stance_feedback else None)
+    estimator = builder.AddNamedSystem("com_estimator", ComEstimator(plant, [instance], sole_frames))
+    builder.Connect(plant.get_state_output_port(instance), estimator.plant_state_input)
+    feet_bodies = {side: [plant.GetFrameByName(mighty.SOLE_FRAMES[side]).body(),
+                          plant.GetBodyByName(mighty.FOOT_BODIES[side])] for side in ("left", "right")}
+    sensor = builder.AddNamedSystem("contact_zmp", ContactZmpSensor(
+        plant, feet_bodies["left"], feet_bodies["right"], fb.contact_threshold_n))
+    builder.Connect(plant.get_contact_results_output_port(), sensor.contact_results_input)
+
+    feedforward = None
+    if fb.feedforward:  # beyond the paper (config full_body.feedforward)
+        feedforward = builder.AddNamedSystem("feedforward", InverseDynamicsFeedForward(
+            mighty.make_mighty_plant(config.mighty_urdf), gravity_mps2=config.gravity_mps2,
+            period_s=config.control_period_s, cop_margin_m=fb.feedforward_cop_margin_m))
+    offset = feedforward.zmp_offset_output if fb.momentum_compensation else None
+    if controller == "simreg":
+        systems = add_walking_controller(builder, config, estimator.com_state_output, None,
+                                         observer_zmp_offset_port=offset,
+                                         contact_touchdown_theta=fb.contact_touchdown_theta)
+        # The transitions read the grounded feet from contact (full_body.contact_touchdown_theta).
+        builder.Connect(sensor.foot_contact_output, systems["gait_transition"].foot_contact_input)
+    elif controller == "zmp-preview":
+        if schedule is None or horizon_s is None:
+            raise ConfigError("controller zmp-preview: needs a footstep schedule and its horizon_s")
+        systems = add_zmp_preview_controller(builder, config, schedule, horizon_s, estimator.com_state_output,
+                                             None, observer_zmp_offset_port=offset)
+    else:
+        raise ConfigError(f"controller: must be simreg or zmp-preview, got {controller!r}")
+    roles = controller_outputs(systems)
+    systems.update(plant=plant, com_estimator=estimator, contact_zmp=sensor, push_force=push)
+    ik = builder.AddNamedSystem("ik_observer", ik_observer_for(config))
+    systems["ik_observer"] = ik
+    builder.Connect(roles["desired_com"], ik.desired_com_input)
+    feet_port = roles["foot_positions"]
+    # Beyond the paper, between the controller's feet and the IK: the stance correction, then the
+    # force difference (each only if configured).
+    ik_feet_port = feet_port
+    if fb.stance_feedback:
+        stance = systems["stance_feedback"] = builder.AddNamedSystem("stance_feedback", StanceFootFeedback())
+        builder.Connect(ik_feet_port, stance.foot_positions_input)
+        builder.Connect(estimator.sole_positions_output, stance.sole_positions_input)
+        builder.Connect(roles["support"], stance.support_input)
+        ik_feet_port = stance.foot_positions_output
+    if fb.force_difference_gain_m_per_ns > 0.0:
+        ffd = systems["foot_force_control"] = builder.AddNamedSystem("foot_force_control", FootForceDifferenceControl(
+            config.control_period_s, fb.force_difference_gain_m_per_ns, fb.force_difference_leak_s,
+            force_filter_s=fb.force_difference_filter_s))
+        builder.Connect(ik_feet_port, ffd.foot_positions_input)
+        builder.Connect(roles["support"], ffd.support_input)
+        builder.Connect(systems["zmp_saturator"].desired_zmp_output, ffd.desired_zmp_input)
+        builder.Connect(sensor.foot_normal_forces_output, ffd.foot_normal_forces_input)
+        ik_feet_port = ffd.foot_positions_output
+    builder.Connect(ik_feet_port, ik.foot_positions_input)
+    builder.Connect(roles["support"], ik.support_input)
+    if feedforward is not None:
+        systems["feedforward"] = feedforward
+        builder.Connect(ik.mighty_positions_output, feedforward.mighty_positions_input)
+        builder.Connect(roles["desired_com"], feedforward.desired_com_input)
+        builder.Connect(feet_port, feedforward.foot_positions_input)
+        builder.Connect(roles["support"], feedforward.support_input)
+        builder.Connect(systems["zmp_saturator"].desired_zmp_output, feedforward.desired_zmp_input)
+        ik_error = builder.AddNamedSystem("ik_error", Multiplexer([1, 1]))
+        builder.Connect(ik.com_error_output, ik_error.get_input_port(0))
+        builder.Connect(ik.foot_error_output, ik_error.get_input_port(1))
+        builder.Connect(ik_error.get_output_port(), feedforward.ik_error_input)
+        builder.Connect(feedforward.actuation_output, plant.get_actuation_input_port(instance))
+
+    # The IK's plant holds only mighty, as this plant does: same q layout.
+    nq = plant.num_positions()
+    actuated = [plant.get_joint_actuator(JointActuatorIndex(i)).joint().position_start()
+                for i in range(plant.num_actuators())]
+    S = np.zeros((len(actuated), nq))
+    S[np.arange(len(actuated)), actuated] = 1.0
+    select = builder.AddNamedSystem("joint_targets", MatrixGain(S))
+    interp = builder.AddNamedSystem("joint_state_targets", StateInterpolatorWithDiscreteDerivative(
+        len(actuated), config.control_period_s, suppress_initial_transient=True))
+    builder.Connect(ik.mighty_positions_output, select.get_input_port())
+    builder.Connect(select.get_output_port(), interp.get_input_port())
+    builder.Connect(interp.get_output_port(), plant.get_desired_state_input_port(instance))
+
+    visualizer = None
+    if meshcat is not None:
+        visualizer = MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat,
+                                                    visualizer_params(role=Role.kIllustration))
+        visualizer.set_name("meshcat_visualizer")
+        contact_vis = ContactVisualizer.AddToBuilder(builder, plant, meshcat, ContactVisualizerParams(
+            newtons_per_meter=200.0, radius=0.002))
+        contact_vis.set_name("contact_visualizer")
+        if controller == "simreg":
+            markers = builder.AddNamedSystem("markers", WalkMarkers(meshcat, config.sole, config.com_height_m))
+            connect_walk_markers(builder, markers, systems)
+        arrow = builder.AddNamedSystem("push_arrow", PushArrow(meshcat, torso.index(), torso.default_com()))
+        builder.Connect(push.external_force_output, arrow.push_force_input)
+        builder.Connect(plant.get_body_poses_output_port(), arrow.body_poses_input)
+        set_walk_camera(meshcat, walk_length_m(config), config.com_height_m)
+
+    period = config.control_period_s if log_period_s is None else log_period_s
+    # The measured COM state comes from the estimator here, not from a pendulum.
+    ports = [(n, "com_estimator" if s == "plant" else s, p)
+             for n, s, p in (LOGGED_PORTS if controller == "simreg" else ZMP_PREVIEW_LOGGED_PORTS)
+             + FULL_BODY_LOGGED_PORTS + IK_RESIDUAL_LOGGED_PORTS]  # the IK's pose: the plant state
+    ports.append(("plant_state", plant, plant.get_state_output_port(instance)))
+    ports.append(("net_actuation", plant, plant.get_net_actuation_output_port(instance)))
+    loggers = add_port_loggers(builder, systems, ports if with_loggers else (), period)
+    diagram = builder.Build()
+    diagram.set_name("simreg_walk_mighty_dynamic")
+    q0 = ik.initial_positions()
+    return FullBodyDiagram(diagram=diagram, config=config, loggers=loggers, plant=plant,
+                           scene_graph=scene_graph, model_instance=instance, meshcat=meshcat,
+                           visualizer=visualizer, initial_positions=q0,
+                           standing_torso_height_m=float(q0[mighty.torso_z_index(plant)]), controller=controller)
+
+
+def nominal_schedule(config: WalkConfig, duration_s: float):
+    """The footsteps and step times of the undisturbed full-body simreg walk of ``config``."""
+    from ..baseline.schedule import FootstepSchedule
+    nominal = simulate_mighty_dynamic(build_mighty_dynamic_diagram(config), duration_s)
+    return FootstepSchedule.from_events(nominal.events, config.initial_feet, config.first_swing_foot)
+
+
+def run_mighty_dynamic_walk(config: WalkConfig, duration_s: float, meshcat: Meshcat | None = None,
+                            progress=None, *, record: bool = True, realtime_rate: float | None = None,
+                            pushes=(), controller: str = "simreg") -> FullBodyResult:
+    """Simulates mighty walking in full dynamics for ``duration_s`` s (see the module docstring).
+
+    Fallen when the COM leaves the desired ZMP by 0.3 m, a state is not
+    finite, or the torso drops below ``full_body.fall_height_fraction`` of
+    its standing height; the run then stops early with ``fell`` true.
+    ``pushes`` push the torso (listed in ``events``, event ``push``).
+    ``controller`` ``zmp-preview``: the time-slaved baseline on the
+    footsteps and step times of the undisturbed simreg walk (run first).
+    """
+    if controller == "zmp-preview":
+        walking = build_mighty_dynamic_diagram(config, meshcat, controller=controller,
+                                               schedule=nominal_schedule(config, duration_s), horizon_s=duration_s)
+    else:
+        walking = build_mighty_dynamic_diagram(config, meshcat, controller=controller)
+    with recording(walking.visualizer, record):
+        result = simulate_mighty_dynamic(walking, duration_s, progress, realtime_rate, pushes=pushes)
+    result.controller = controller
+    return result
+
+
+def simulate_mighty_dynamic(walking: FullBodyDiagram, duration_s: float, progress=None,
+                            realtime_rate: float | None = None, setup=None, pushes=None) -> FullBodyResult:
+    """Runs a built full-body diagram (a fresh context each call) into a :class:`~simreg_drake.sim.results.FullBodyResult`.
+
+    ``pushes`` and ``setup(context)`` as in :func:`~simreg_drake.sim.run.simulate_walking`.
+    """
+    config = walking.config
+    plant = walking.plant
+    limit_z = config.full_body.fall_height_fraction * walking.standing_torso_height_m
+    z_index = mighty.torso_z_index(plant)
+    plant_ctx = {}
+
+    def fall_check(context):
+        ctx = plant_ctx.setdefault("c", plant.GetMyContextFromRoot(context))
+        z = plant.GetPositions(ctx)[z_index]
+        if not math.isfinite(z) or z < limit_z:
+            return f"torso at {z:.3f} m, below {limit_z:.3f} m"
+        return None
+
+    base, context, data = simulate_walking(walking, duration_s, progress, realtime_rate, fall_check,
+                                           setup=setup, pushes=pushes)
+    limits = np.array([plant.get_joint_actuator(JointActuatorIndex(i)).effort_limit()
+                       for i in range(plant.num_actuators())])
+    return FullBodyResult.extending(
+        base, measured_zmp=data["measured_zmp"], com_position=data["com_position"],
+        torso_z=data["plant_state"][:, z_index], torque_fraction=data["net_actuation"] / limits,
+        desired_com=data["desired_com_state"][:, 0:2], ik_com_error=data["com_error"][:, 0],
+        ik_foot_error=data["foot_error"][:, 0], landing_errors_m=_landing_errors(plant, base, data),
+        standing_torso_height_m=walking.standing_torso_height_m,
+        min_body_height_m=_min_body_height(plant, walking.model_instance, data["plant_state"], base.t))
+
+
+def _min_body_height(plant, instance, states, t, every_s: float = 0.01) -> float:
+    """Lowest z (m) of the instance's body origins (the soles' bodies left out) over the logged states."""
+    if len(states) == 0:
+        return math.nan
+    ctx = plant.CreateDefaultContext()
+    nq = plant.num_positions()
+    soles = {plant.GetFrameByName(f).body().index() for f in mighty.SOLE_FRAMES.values()}
+    bodies = [plant.get_body(i) for i in plant.GetBodyIndices(instance) if i not in soles]
+    step = max(1, int(round(every_s / np.median(np.diff(t))))) if len(t) > 1 else 1
+    lowest = math.inf
+    for x in states[::step]:
+        plant.SetPositions(ctx, x[:nq])
+        lowest = min(lowest, min(b.EvalPoseInWorld(ctx).translation()[2] for b in bodies))
+    return float(lowest)
+
+
+def _landing_errors(plant, result: WalkResult, data) -> list:
+    """Horizontal distance (m) between each landed sole (plant) and where the controller landed it."""
+    ctx = plant.CreateDefaultContext()
+    errors = []
+    nq = plant.num_positions()
+    for e in result.events:
+        if e["event"] != "touchdown":
+            continue
+        i = int(np.searchsorted(result.t, e["t"]))
+        # 50 ms after touchdown the sole has settled on the ground.
+        j = min(len(result.t) - 1, int(np.searchsorted(result.t, e["t"] + 0.05)))
+        if i >= len(result.t):
+            continue
+        plant.SetPositions(ctx, data["plant_state"][j, :nq])
+        p = plant.GetFrameByName(mighty.SOLE_FRAMES[e["foot"]]).CalcPoseInWorld(ctx).translation()
+        errors.append(float(math.hypot(p[0] - e["x"], p[1] - e["y"])))
+    return errors
