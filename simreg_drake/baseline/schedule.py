@@ -177,7 +177,8 @@ def zmp_reference_knots(schedule: FootstepSchedule, sole: Sole, initial_com_m, e
     times += [t_mid, end]
     points += [mid, mid]
     times, points = np.array(times), np.array(points).T
-    keep = np.concatenate([[True], np.diff(times) > 1e-9])  # drop repeated knots (t_mid = 0)
+    # Drop repeated knots (t_mid = 0 with no step), keeping the last: the stationary end.
+    keep = np.concatenate([np.diff(times) > 1e-9, [True]])
     return times[keep], points[:, keep]
 
 

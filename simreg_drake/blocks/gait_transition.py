@@ -4,7 +4,7 @@ import math
 
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from ..core.gait import (DOUBLE, GAIT_STATE_SIZE, LEFT, RIGHT, SETTLED, SINGLE, STOPPING, SUPPORT_SIZE, WALKING,
+from ..core.gait import (DOUBLE, LEFT, RIGHT, SETTLED, SINGLE, STOPPING, SUPPORT_SIZE, WALKING,
                          GaitState)
 from ..core.polygon import Sole, inside_edges, sole_edges
 from ..core.swing import landing_radius, swing_progress

@@ -8,7 +8,7 @@ from ..errors import ConfigError
 
 
 def placed_gains(omega2: float, poles, name: str) -> np.ndarray:
-    """:func:`~simreg_drake.core.regulator.regulator_gains`, raising ConfigError naming ``name`` if they cannot be placed."""
+    """:func:`~simreg_drake.core.regulator.regulator_gains`; ConfigError naming ``name`` if they cannot be placed."""
     try:
         gains = regulator_gains(omega2, poles)
     except (ValueError, np.linalg.LinAlgError) as e:

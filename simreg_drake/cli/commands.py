@@ -41,7 +41,7 @@ def _check_duration(duration_s):
 
 
 def config_from_args(args, spec, base: WalkConfig | None = None) -> WalkConfig:
-    """The run's configuration: the model's preset (or ``base``), the ``--config`` file over it, the options over that."""
+    """The run's configuration: the model's preset (or ``base``), ``--config`` over it, the options over that."""
     base = spec.preset() if base is None else base
     cfg = load_config(args.config, defaults=base) if args.config else base
     overrides = {}

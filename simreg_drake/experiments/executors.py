@@ -7,9 +7,7 @@ and ``fork`` do not mix), or a Dask distributed cluster
 extra).  :func:`run_trials` runs :class:`~simreg_drake.experiments.trials.TrialSpec` s on it.
 """
 
-import math
 import multiprocessing
-import time
 from concurrent.futures import Executor, Future, ProcessPoolExecutor, as_completed
 from contextlib import contextmanager
 

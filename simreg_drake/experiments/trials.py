@@ -122,7 +122,8 @@ def classify(result: WalkResult, duration_s: float, tag: tuple = (), wall_time_s
     if not nan:
         poly = support_region(result.support[-1], c.sole_toe_m, c.sole_heel_m, c.sole_side_m)
         inside = bool(point_in_polygon(poly, (x, y), tol=1e-9))
-    dist = np.hypot(result.com_state[:, 0] - result.desired_zmp[:, 0], result.com_state[:, 1] - result.desired_zmp[:, 1])
+    dist = np.hypot(result.com_state[:, 0] - result.desired_zmp[:, 0],
+                    result.com_state[:, 1] - result.desired_zmp[:, 1])
     max_dist = float(np.nanmax(dist)) if np.any(np.isfinite(dist)) else math.nan
     fell = bool(result.fell or nan)
     ended = result.sim_time >= duration_s - 1e-9

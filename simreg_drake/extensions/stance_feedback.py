@@ -1,4 +1,6 @@
-"""Beyond the paper: the swinging sole's target corrected by the stance sole's measured offset, so foot placement errors do not add up.
+"""Beyond the paper: the swinging sole's target corrected by the stance sole's measured offset.
+
+So foot placement errors do not add up.
 
 The IK observer places the whole body so that its grounded soles are at
 their footprints and the swinging sole on its path, all in the world

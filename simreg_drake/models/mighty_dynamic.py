@@ -339,7 +339,8 @@ def run_mighty_dynamic_walk(config: WalkConfig, duration_s: float, meshcat: Mesh
 
 def simulate_mighty_dynamic(walking: FullBodyDiagram, duration_s: float, progress=None,
                             realtime_rate: float | None = None, setup=None, pushes=None) -> FullBodyResult:
-    """Runs a built full-body diagram (a fresh context each call) into a :class:`~simreg_drake.sim.results.FullBodyResult`.
+    """Runs a built full-body diagram (a fresh context each call) into a
+    :class:`~simreg_drake.sim.results.FullBodyResult`.
 
     ``pushes`` and ``setup(context)`` as in :func:`~simreg_drake.sim.run.simulate_walking`.
     """

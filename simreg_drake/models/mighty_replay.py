@@ -45,7 +45,8 @@ def mighty_walk_config() -> WalkConfig:
     0.036 m to each side of the ankle (:data:`~simreg_drake.plants.mighty.SOLE_TOE_M`
     and the rest); the ankles stand 0.042 m either side of the midline.
     The hip extension limit (-30 deg) is what bounds the stride: the rear
-    sole must stay reachable while the COM passes over the front foot.  The COM is lowered to 0.26 m (the paper's pendulum: 0.27 m)
+    sole must stay reachable while the COM passes over the front foot.  The
+    COM is lowered to 0.26 m (the paper's pendulum: 0.27 m)
     so that a 0.1 m stride keeps 0.1 rad of joint-limit margin, and the
     lifted foot is drawn along once it trails the COM by 0.08 m
     (``max_foot_lag_m``).

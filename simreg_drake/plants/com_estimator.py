@@ -4,6 +4,8 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem, ValueProducer
 
+from ..errors import ConfigError
+
 
 class ComEstimator(LeafSystem):
     """COM position and velocity of a model instance from the plant's state.
@@ -33,7 +35,7 @@ class ComEstimator(LeafSystem):
         self._scratch = plant.CreateDefaultContext()
         self._soles = list(sole_frames) if sole_frames is not None else []
         if self._soles and len(self._soles) != 2:
-            raise ValueError(f"sole_frames: needs the (left, right) sole frames, got {len(self._soles)}")
+            raise ConfigError(f"sole_frames: needs the (left, right) sole frames, got {len(self._soles)}")
         n = plant.num_multibody_states()
         self.plant_state_input = self.DeclareVectorInputPort("plant_state", n)
         # The outputs are read every tick: one pass over the kinematics, [p (3), v (3), soles (6)].

@@ -12,6 +12,7 @@ from pydrake.systems.framework import EventStatus, LeafSystem
 
 from ..core.gait import SUPPORT_SIZE, Support
 from ..core.polygon import Sole, sole_polygon
+from ..errors import ConfigError
 
 RED = Rgba(0.9, 0.05, 0.05, 1.0)
 GREEN = Rgba(0.05, 0.8, 0.1, 1.0)
@@ -123,11 +124,11 @@ class WalkMarkers(LeafSystem):
                  publish_period_s: float | None = None):
         super().__init__()
         if meshcat is None:
-            raise ValueError("WalkMarkers needs a pydrake.geometry.Meshcat")
+            raise ConfigError("WalkMarkers needs a pydrake.geometry.Meshcat")
         if publish_period_s is None:
             publish_period_s = MeshcatVisualizerParams().publish_period
         if not (math.isfinite(publish_period_s) and publish_period_s > 0):
-            raise ValueError(f"publish_period_s: must be > 0 s, got {publish_period_s}")
+            raise ConfigError(f"publish_period_s: must be > 0 s, got {publish_period_s}")
         self._meshcat = meshcat
         self._sole = tuple(sole)
         self._com_z = float(com_height_m)
@@ -256,13 +257,13 @@ class PushArrow(LeafSystem):
                  publish_period_s: float | None = None):
         super().__init__()
         if meshcat is None:
-            raise ValueError("PushArrow needs a pydrake.geometry.Meshcat")
+            raise ConfigError("PushArrow needs a pydrake.geometry.Meshcat")
         if not (math.isfinite(length_per_newton_m) and length_per_newton_m > 0):
-            raise ValueError(f"length_per_newton_m: must be > 0 m/N, got {length_per_newton_m}")
+            raise ConfigError(f"length_per_newton_m: must be > 0 m/N, got {length_per_newton_m}")
         if publish_period_s is None:
             publish_period_s = MeshcatVisualizerParams().publish_period
         if not (math.isfinite(publish_period_s) and publish_period_s > 0):
-            raise ValueError(f"publish_period_s: must be > 0 s, got {publish_period_s}")
+            raise ConfigError(f"publish_period_s: must be > 0 s, got {publish_period_s}")
         self._meshcat = meshcat
         self._body = int(body_index)
         self._p_BoBq_B = np.asarray(p_BoBq_B, dtype=float).reshape(3)

@@ -1,0 +1,101 @@
+"""mighty in Drake's full dynamics end to end: standing, the feed-forward, four steps, and the baseline."""
+
+import dataclasses
+import warnings
+
+import numpy as np
+import pytest
+
+from simreg_drake.baseline.schedule import FootstepSchedule
+from simreg_drake.models.mighty_dynamic import (build_mighty_dynamic_diagram, mighty_dynamic_walk_config,
+                                                run_mighty_dynamic_walk, simulate_mighty_dynamic)
+from simreg_drake.models.mighty_replay import mighty_walk_config
+from simreg_drake.sim.results import FullBodyResult
+
+
+def _run(config, duration_s):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return run_mighty_dynamic_walk(config, duration_s)
+
+
+@pytest.fixture(scope="module")
+def standing_plain():
+    """The replay's preset (no feed-forward) standing 1.5 s on its PD servos."""
+    return _run(dataclasses.replace(mighty_walk_config(), steps=0).validate(), 1.5)
+
+
+@pytest.fixture(scope="module")
+def standing_fed():
+    """The full-body preset (feed-forward and the rest) standing 3 s."""
+    return _run(dataclasses.replace(mighty_dynamic_walk_config(), steps=0).validate(), 3.0)
+
+
+def _at(result, t):
+    return int(np.searchsorted(result.t, t - 1e-9))
+
+
+def test_mighty_stands_in_full_dynamics(standing_plain):
+    """Standing 1.5 s on PD servos: no fall, COM within 5 mm, both feet loaded, measured ZMP between them."""
+    r = standing_plain
+    assert isinstance(r, FullBodyResult) and not r.fell, r.fall_reason
+    assert np.linalg.norm(r.com_position[-1, :2] - r.com_position[0, :2]) < 5e-3
+    assert np.min(r.torso_z) > 0.95 * r.standing_torso_height_m
+    loaded = np.all(np.isfinite(r.measured_zmp), axis=1)
+    assert loaded[-1]
+    assert np.max(np.abs(r.measured_zmp[loaded][-500:, 1])) < 0.042
+
+
+@pytest.mark.slow  # with the standing_fed fixture: 3 s of mighty in full dynamics
+def test_feedforward_takes_the_sag_out_of_standing(standing_plain, standing_fed):
+    """Standing 1 s: without feed-forward the servos sag (COM ~1 mm back); with it the COM stays put."""
+    sag = [np.linalg.norm(r.com_position[_at(r, 1.0), 0:2]) for r in (standing_plain, standing_fed)]
+    assert sag[0] > 5e-4
+    assert sag[1] < 2e-4
+
+
+@pytest.mark.slow  # the standing_fed fixture, if not run above
+def test_dynamic_config_stands(standing_fed):
+    """mighty_dynamic_walk_config with no command stands 3 s: no fall, COM within 5 mm, summary figures sane."""
+    s = standing_fed.summary()
+    assert not s["fell"], s["fall_reason"]
+    assert s["model"] == "mighty-dynamic" and s["steps"] == 0
+    assert s["com_drift_m"] < 5e-3
+    assert s["min_torso_height_fraction"] > 0.95 and s["min_body_height_m"] > 0.02
+    assert s["zmp_error_rms_m"] < 5e-3 and s["com_tracking_error_rms_m"] < 1e-3
+    assert 0.0 < s["max_torque_fraction"] < 1.0 and s["real_time_factor"] > 0.0
+
+
+@pytest.mark.slow
+def test_dynamic_walk_starts_walks_four_steps_and_stops():
+    """Full dynamics: start, four steps landing within 5 mm of their footprints, stop, stand; no fall."""
+    cfg = dataclasses.replace(mighty_dynamic_walk_config(), steps=4).validate()
+    r = _run(cfg, 5.0)
+    s = r.summary()
+    assert not s["fell"], s["fall_reason"]
+    assert s["steps"] == 4
+    assert [e["event"] for e in r.events] == ["liftoff", "touchdown"] * 4
+    # The foot lands on contact, up to 20 % of the way before eq. (10)'s circle: strides of 0.06 - 0.07 m.
+    landed = [e["x"] for e in r.events if e["event"] == "touchdown"]
+    assert all(0.85 * cfg.stride_m <= b - a <= 1.01 * cfg.stride_m for a, b in zip([0.0] + landed, landed))
+    assert max(r.landing_errors_m) < 0.005
+    assert s["min_torso_height_fraction"] > 0.95 and s["min_body_height_m"] > 0.02
+    assert s["final_com_speed"] < 0.02  # came to rest
+    assert np.linalg.norm(np.array(s["final_com"]) - s["final_feet_midpoint"]) < 0.01
+
+
+def test_zmp_preview_baseline_drives_the_full_body_on_the_simreg_schedule():
+    """The baseline on the full body steps at the schedule's times, no fall, landing within 1 cm."""
+    cfg = dataclasses.replace(mighty_dynamic_walk_config(), steps=4).validate()
+    events = [{"t": 0.224, "event": "liftoff", "foot": "right", "x": 0.0, "y": -cfg.foot_y_m},
+              {"t": 0.798, "event": "touchdown", "foot": "right", "x": cfg.stride_m, "y": -cfg.foot_y_m}]
+    schedule = FootstepSchedule.from_events(events, cfg.initial_feet, cfg.first_swing_foot)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        walking = build_mighty_dynamic_diagram(cfg, controller="zmp-preview", schedule=schedule, horizon_s=3.0)
+        r = simulate_mighty_dynamic(walking, 1.2)
+    assert not r.fell, r.fall_reason
+    kinds = [(e["event"], e["foot"], round(e["t"], 3)) for e in r.events]
+    assert kinds[0][:2] == ("liftoff", "right") and abs(kinds[0][2] - 0.224) <= 2e-3
+    assert kinds[1][:2] == ("touchdown", "right") and abs(kinds[1][2] - 0.798) <= 2e-3
+    assert max(r.landing_errors_m) < 0.01

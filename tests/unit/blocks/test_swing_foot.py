@@ -1,0 +1,135 @@
+"""simreg_drake.blocks.swing_foot: SwingFootTrajectory, the half-ellipse lift of eq. (9)-(10)."""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from simreg_drake.blocks.swing_foot import SwingFootTrajectory
+from simreg_drake.config import WalkConfig
+from simreg_drake.core.gait import DOUBLE, LEFT, RIGHT, SETTLED, SINGLE, STOPPING, WALKING, GaitState
+from simreg_drake.core.swing import box_swing_height
+from simreg_drake.errors import ConfigError
+from tests.helpers.systems import feedthrough, fix, ports, simulate_open_loop
+
+FAST = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+CFG = WalkConfig().validate()
+FY = CFG.foot_y_m
+H = CFG.swing_height_m
+SWING = SwingFootTrajectory(H, "ellipse")
+
+
+def gait(phase=DOUBLE, pivot=LEFT, left=(0.0, FY), right=(0.0, -FY), kick0=(0.0, 0.0), radius=0.0,
+         stage=WALKING) -> GaitState:
+    return GaitState(phase=phase, pivot=float(pivot), left_x=left[0], left_y=left[1], right_x=right[0],
+                     right_y=right[1], kick0_x=kick0[0], kick0_y=kick0[1], radius=radius, steps_done=0.0,
+                     stage=stage, ref_x=0.27, ref_y=FY)
+
+
+def single_right_swing() -> GaitState:
+    return gait(phase=SINGLE, pivot=LEFT, kick0=(0.0, -FY), radius=0.3)
+
+
+def feet_out(g, feet, swing=SWING):
+    ctx = swing.CreateDefaultContext()
+    fix(swing, ctx, gait_state=list(g), filtered_foot_positions=feet)
+    return swing.foot_positions_output.Eval(ctx).copy()
+
+
+def test_swing_ports_and_feedthrough():
+    """SwingFootTrajectory: gait_state(13), filtered_foot_positions(4) -> foot_positions(6), both feed through."""
+    assert ports(SWING) == ([("gait_state", 13), ("filtered_foot_positions", 4)], [("foot_positions", 6)])
+    assert all(feedthrough(SWING).values())
+
+
+def test_swing_apex_half_way():
+    """Half-way along the landing radius the kicking foot is at height h; the pivot stays at its stand, z = 0."""
+    out = feet_out(single_right_swing(), [0.01, FY + 0.01, 0.15, -FY])
+    np.testing.assert_allclose(out, [0.0, FY, 0.0, 0.15, -FY, H], atol=1e-15)
+
+
+def test_swing_zero_height_at_landing_and_liftoff():
+    """At theta = 0 and at the landing radius the kicking foot height is 0; in between eq. (9)."""
+    assert feet_out(single_right_swing(), [0.0, FY, 0.0, -FY])[5] == 0.0
+    assert feet_out(single_right_swing(), [0.0, FY, 0.3, -FY])[5] == 0.0
+    assert feet_out(single_right_swing(), [0.0, FY, 0.075, -FY])[5] == pytest.approx(
+        2 * H * math.sqrt(0.25 * 0.75), rel=1e-12)
+
+
+def test_swing_double_support_grounded():
+    """In double support both feet are at their standing positions with z = 0."""
+    out = feet_out(gait(left=(0.3, FY), right=(0.0, -FY)), [0.2, 0.1, 0.1, -0.1])
+    np.testing.assert_array_equal(out, [0.3, FY, 0.0, 0.0, -FY, 0.0])
+
+
+def test_swing_left_foot_swing():
+    """A left swing (pivot right) lifts the left foot; the right stays grounded."""
+    g = gait(phase=SINGLE, pivot=RIGHT, right=(0.3, -FY), kick0=(0.0, FY), radius=0.6)
+    np.testing.assert_allclose(feet_out(g, [0.3, FY, 0.3, -FY]), [0.3, FY, H, 0.3, -FY, 0.0], atol=1e-15)
+
+
+def test_swing_box_profile():
+    """Beyond the paper: profile 'box' lifts by the box profile of theta; an unknown profile is refused."""
+    box = SwingFootTrajectory(0.015, "box")
+    for x in (0.03, 0.15, 0.28):
+        assert feet_out(single_right_swing(), [0.0, FY, x, -FY], box)[5] == pytest.approx(
+            box_swing_height(x / 0.3, 0.015), rel=1e-12)
+    with pytest.raises(ConfigError, match="^swing_profile"):
+        SwingFootTrajectory(0.01, "square")
+
+
+def test_swing_short_simulation_draws_half_an_ellipse():
+    """Simulated across the landing radius (0.1 s), the height is eq. (9) of theta: up to h and back."""
+    out = simulate_open_loop(SwingFootTrajectory(H), {
+        "gait_state": list(single_right_swing()),
+        "filtered_foot_positions": ([0.0, 0.1], [[0.0, FY, 0.0, -FY], [0.0, FY, 0.3, -FY]])}, 0.1)
+    t, feet = out["foot_positions"]
+    theta = np.clip(t / 0.1, 0.0, 1.0)
+    np.testing.assert_allclose(feet[:, 5], 2 * H * np.sqrt(theta * (1 - theta)), atol=1e-12)
+    assert feet[:, 5].max() == pytest.approx(H, rel=1e-6)
+    np.testing.assert_array_equal(feet[:, 2], 0.0)
+
+
+coord = st.floats(-1.0, 1.0)
+far = st.floats(-1e3, 1e3)
+SWING_CTX = SWING.CreateDefaultContext()
+
+
+@st.composite
+def swing_case(draw, bound=coord):
+    g = GaitState(phase=draw(st.sampled_from([DOUBLE, SINGLE])), pivot=float(draw(st.sampled_from([LEFT, RIGHT]))),
+                  left_x=draw(coord), left_y=draw(coord), right_x=draw(coord), right_y=draw(coord),
+                  kick0_x=draw(coord), kick0_y=draw(coord), radius=draw(st.floats(0.0, 1.0)),
+                  steps_done=float(draw(st.integers(0, 10))), stage=draw(st.sampled_from([WALKING, STOPPING, SETTLED])),
+                  ref_x=draw(coord), ref_y=draw(coord))
+    return g, [draw(bound) for _ in range(4)]
+
+
+def _swing_fast(g, feet):
+    fix(SWING, SWING_CTX, gait_state=list(g), filtered_foot_positions=feet)
+    return SWING.foot_positions_output.Eval(SWING_CTX).copy()
+
+
+@FAST
+@given(swing_case())
+def test_swing_system_height_within_zero_and_h(case):
+    """The kicking foot's z is in [0, h]; standing feet are at their stand with z = 0."""
+    g, feet = case
+    out = _swing_fast(g, feet)
+    assert np.all(np.isfinite(out))
+    for foot in (LEFT, RIGHT):
+        z = out[3 * foot + 2]
+        if g.is_single and foot == g.kicking_foot:
+            assert 0.0 <= z <= H * (1 + 1e-15)
+        else:
+            assert z == 0.0
+            np.testing.assert_array_equal(out[3 * foot:3 * foot + 2], g.foot_xy(foot))
+
+
+@FAST
+@given(swing_case(bound=far))
+def test_swing_output_finite(case):
+    """Finite inputs (|x| <= 1e3 m) give finite foot positions."""
+    assert np.all(np.isfinite(_swing_fast(*case)))

@@ -1,0 +1,109 @@
+"""simreg_drake.sim.results: WalkResult, ReplayResult and FullBodyResult and their summaries."""
+
+import math
+
+import numpy as np
+import pytest
+
+from simreg_drake.config import WalkConfig
+from simreg_drake.core.gait import DOUBLE, LEFT, RIGHT, SINGLE, WALKING, GaitState
+from simreg_drake.core.push import Push
+from simreg_drake.sim.results import FullBodyResult, ReplayResult, WalkResult
+
+CFG = WalkConfig().validate()
+FY = CFG.foot_y_m
+SUMMARY_KEYS = {"steps", "steps_commanded", "stride_m", "reading", "fell", "fall_reason", "fall_time_s", "partial",
+                "final_com_speed", "final_com", "final_feet_midpoint", "max_zmp_outside_support",
+                "first_liftoff_time", "first_touchdown_time", "sim_time", "wall_time", "controller", "pushes"}
+
+
+def synthetic(n=4, **extra):
+    """A 4-sample result: double support, then the right foot swinging half-way, then landing at 0.3 m."""
+    standing = GaitState(phase=DOUBLE, pivot=float(LEFT), left_x=0.0, left_y=FY, right_x=0.0, right_y=-FY,
+                         kick0_x=0.0, kick0_y=0.0, radius=0.0, steps_done=0.0, stage=WALKING, ref_x=0.27, ref_y=FY)
+    swinging = standing._replace(phase=SINGLE, kick0_y=-FY, radius=0.3)
+    landed = swinging._replace(phase=DOUBLE, pivot=float(RIGHT), right_x=0.3, steps_done=1.0, ref_x=0.57, ref_y=-FY)
+    g = [standing, swinging, swinging, landed]
+    feet = np.array([[0, FY, 0, 0, -FY, 0], [0, FY, 0, 0.15, -FY, 0.01], [0, FY, 0, 0.3, -FY, 0],
+                     [0, FY, 0, 0.3, -FY, 0]], float)
+    support = np.array([list(x.support()) for x in g])
+    base = dict(config=CFG, t=np.array([0.0, 0.1, 0.2, 0.3]), reference_com=np.zeros((n, 2)),
+                com_state=np.array([[0, 0, 0, 0], [0.05, 0, 0.3, 0], [0.1, 0, 0.3, 0], [0.15, 0.0, 0.03, 0.04]]),
+                simulated_zmp=np.zeros((n, 2)),
+                desired_zmp=np.array([[0.0, 0.0], [0.0, FY], [0.0, FY + CFG.sole_side_m + 0.002], [0.1, 0.0]]),
+                foot_targets=np.zeros((n, 4)), foot_positions=feet, gait_state=np.array([list(x) for x in g]),
+                support=support, sim_time=0.3, wall_time=0.05, fell=False,
+                events=[{"t": 0.1, "event": "liftoff", "foot": "right", "x": 0.0, "y": -FY},
+                        {"t": 0.3, "event": "touchdown", "foot": "right", "x": 0.3, "y": -FY}])
+    return base
+
+
+def test_gait_rows_labels_and_swing_progress():
+    """gait(i) reads a row as GaitState; support labels name the grounded soles; theta is eq. (10) in the swing."""
+    r = WalkResult(**synthetic())
+    assert r.gait(3).steps_done == 1.0 and r.gait(-1).pivot_foot == 1
+    assert r.support_labels() == ["double", "left", "left", "double"]
+    np.testing.assert_allclose(r.swing_progress(), [0.0, 0.5, 1.0, 0.0])
+
+
+def test_max_zmp_outside_support():
+    """The desired ZMP's largest distance outside the grounded soles' hull (2 mm here, beside the left sole)."""
+    assert WalkResult(**synthetic()).max_zmp_outside_support() == pytest.approx(0.002, abs=1e-12)
+
+
+def test_summary_keys_and_values():
+    """summary(): its keys; steps from the gait state; the first events' times; no fall: reason '' and time None."""
+    r = WalkResult(**synthetic(), pushes=(Push(0.2, 1.0, 0.0, 0.1),))
+    s = r.summary()
+    assert set(s) == SUMMARY_KEYS
+    assert (s["steps"], s["steps_commanded"], s["stride_m"], s["reading"]) == (1, 6, 0.3, "modified")
+    assert (s["fell"], s["fall_reason"], s["fall_time_s"], s["partial"]) == (False, "", None, False)
+    assert (s["first_liftoff_time"], s["first_touchdown_time"]) == (0.1, 0.3)
+    assert s["final_com_speed"] == pytest.approx(0.05) and s["final_com"] == [0.15, 0.0]
+    assert s["final_feet_midpoint"] == pytest.approx([0.15, 0.0])
+    assert (s["controller"], s["pushes"]) == ("simreg", [[0.2, 1.0, 0.0, 0.1]])
+    fallen = WalkResult(**{**synthetic(), "fell": True}, fall_reason="why", fall_time_s=0.25).summary()
+    assert (fallen["fell"], fallen["fall_reason"], fallen["fall_time_s"]) == (True, "why", 0.25)
+
+
+def test_extending_keeps_every_field_of_the_base():
+    """extending(base, **extra) makes a subclass result with the base's fields and the model's own."""
+    base = WalkResult(**synthetic(), fall_reason="x", controller="zmp-preview")
+    r = ReplayResult.extending(base, com_error=np.array([0.0, 1e-4, 2e-3, 0.0]), foot_error=np.zeros(4))
+    assert isinstance(r, ReplayResult) and r.events == base.events and r.controller == "zmp-preview"
+    np.testing.assert_array_equal(r.com_state, base.com_state)
+    assert r.fall_reason == "x" and r.max_com_error_m == 2e-3 and r.max_foot_error_m == 0.0
+
+
+def test_replay_summary_adds_the_iks_figures():
+    """ReplayResult: time beyond the IK's tolerance, joint range and margin extremes with their joints."""
+    r = ReplayResult(**synthetic(), com_error=np.array([0.0, 2e-3, 2e-3, 0.0]), foot_error=np.zeros(4),
+                     joint_names=("a", "b"), joint_range_fraction=np.array([0.2, 0.6]),
+                     joint_limit_margin_rad=np.array([0.05, 0.3]))
+    assert r.unreachable_time_s() == pytest.approx(0.2)
+    s = r.summary()
+    assert SUMMARY_KEYS < set(s)
+    assert (s["ik_max_com_error_m"], s["ik_unreachable_time_s"]) == (2e-3, pytest.approx(0.2))
+    assert (s["ik_max_joint_range_fraction"], s["ik_max_joint_range_fraction_joint"]) == (0.6, "b")
+    assert (s["ik_min_joint_limit_margin_rad"], s["ik_min_joint_limit_margin_joint"]) == (0.05, "a")
+    empty = ReplayResult(**synthetic()).summary()
+    assert empty["ik_max_joint_range_fraction_joint"] is None and empty["ik_max_com_error_m"] == 0.0
+
+
+def test_full_body_result_columns_and_zmp_error():
+    """FullBodyResult adds the measured ZMP and heights to trajectory.csv; the ZMP error skips unloaded samples."""
+    measured = np.array([[0.0, 0.003], [np.nan, np.nan], [0.0, FY], [0.1, -0.004]])
+    r = FullBodyResult(**synthetic(), measured_zmp=measured, com_position=np.tile([0.0, 0.0, 0.26], (4, 1)),
+                       torso_z=np.full(4, 0.3), torque_fraction=np.full((4, 20), 0.5), desired_com=np.zeros((4, 2)),
+                       standing_torso_height_m=0.31, landing_errors_m=[0.001, 0.002])
+    assert r.extra_trajectory_columns() == ("zmp_meas_x", "zmp_meas_y", "com_z", "pelvis_z")
+    assert r.extra_trajectory_values(1)[0:2] == [pytest.approx(np.nan, nan_ok=True)] * 2
+    assert r.extra_trajectory_values(3) == [0.1, -0.004, 0.26, 0.3]
+    rms, worst = r.zmp_error_stats()
+    errors = [0.003, CFG.sole_side_m + 0.002, 0.004]  # rows 0, 2, 3 (row 1 has no load)
+    assert worst == pytest.approx(max(errors)) and rms == pytest.approx(math.sqrt(np.mean(np.square(errors))))
+    s = r.summary()
+    assert s["model"] == "mighty-dynamic" and s["max_torque_fraction"] == 0.5
+    assert s["max_landing_error_m"] == 0.002 and s["min_torso_height_fraction"] == pytest.approx(0.3 / 0.31)
+    unloaded = FullBodyResult(**synthetic(), measured_zmp=np.full((4, 2), np.nan))
+    assert all(math.isnan(v) for v in unloaded.zmp_error_stats())

@@ -1,0 +1,238 @@
+"""simreg_drake.config (WalkConfig, FullBodyConfig, the YAML round trip) and simreg_drake.errors."""
+
+import dataclasses
+import math
+import os
+
+import pytest
+
+from simreg_drake.config import (FullBodyConfig, WalkConfig, did_you_mean, dump_config, load_config,
+                                 load_config_text)
+from simreg_drake.core.foot_location import FootLocationParams
+from simreg_drake.core.polygon import Sole
+from simreg_drake.errors import (ConfigError, IkUnreachableWarning, ModelFilesNotFoundError, SimregError,
+                                 StandingPoseError)
+
+# ----------------------------------------------------------------------------
+# errors
+
+
+def test_error_hierarchy():
+    """Every error is a SimregError; ConfigError is a ValueError, the missing models a FileNotFoundError."""
+    assert issubclass(ConfigError, SimregError) and issubclass(ConfigError, ValueError)
+    assert issubclass(ModelFilesNotFoundError, SimregError) and issubclass(ModelFilesNotFoundError, FileNotFoundError)
+    assert issubclass(StandingPoseError, ConfigError)
+    assert issubclass(IkUnreachableWarning, UserWarning) and not issubclass(IkUnreachableWarning, SimregError)
+
+
+# ----------------------------------------------------------------------------
+# WalkConfig: defaults and derived values
+
+
+def test_defaults_are_section_iv(default_config):
+    """The defaults are the paper's section IV values."""
+    c = default_config
+    assert (c.gravity_mps2, c.com_height_m, c.mass_kg) == (9.8, 0.27, 5.53)
+    assert (c.poles_x, c.poles_y) == ([-3.0, -6.0, -10.0], [-2.5, -25.0, -30.0])
+    assert (c.lambda_x, c.lambda_y, c.a_m2, c.r, c.stride_m, c.steps) == (2.0, 3.0, 0.001, 0.9, 0.3, 6)
+    assert (c.swing_height_m, c.filter_tau_s, c.control_period_s) == (0.01, 0.02, 0.001)
+    assert (c.first_swing_foot, c.reading) == ("right", "modified")
+
+
+def test_derived_values(default_config):
+    """omega, omega2, sole, initial_feet and foot_location follow from the fields."""
+    c = default_config
+    assert c.omega2 == pytest.approx(9.8 / 0.27)
+    assert c.omega == pytest.approx(math.sqrt(9.8 / 0.27))
+    assert c.sole == Sole(0.055, 0.04, 0.035)
+    assert c.initial_feet == ((0.0, 0.045), (0.0, -0.045))
+    assert c.foot_location == FootLocationParams(2.0, 3.0, 0.001, 0.07, 0.0)
+
+
+def test_new_fields_default_to_the_paper(default_config):
+    """Beyond-the-paper fields are off by default: ellipse, the filter, no landing clamp, no full-body extras."""
+    c = default_config
+    assert (c.swing_profile, c.foot_max_speed_mps, c.foot_max_accel_mps2, c.land_on_circle, c.max_foot_lag_m) == \
+        ("ellipse", 0.0, 0.0, False, 0.0)
+    fb = c.full_body
+    assert not fb.feedforward and not fb.momentum_compensation and not fb.stance_feedback
+    assert (fb.contact_touchdown_theta, fb.force_difference_gain_m_per_ns) == (1.0, 0.0)
+
+
+# ----------------------------------------------------------------------------
+# validation: each bad value names its field (the message starts with it)
+
+
+@pytest.mark.parametrize("fields, field", [
+    (dict(poles_x=[1.0, -6.0, -10.0]), "poles_x"),
+    (dict(poles_y=[-2.5, -25.0]), "poles_y"),
+    (dict(poles_x=[-3.0, -3.0, -10.0]), "poles_x"),
+    (dict(lambda_x=1.0), "lambda_x"),
+    (dict(lambda_y=0.5), "lambda_y"),
+    (dict(r=0.0), "r"),
+    (dict(r=1.0), "r"),
+    (dict(sole_toe_m=0.0), "sole_toe_m"),
+    (dict(sole_side_m=-0.01), "sole_side_m"),
+    (dict(swing_height_m=-0.01), "swing_height_m"),
+    (dict(a_m2=0.0), "a_m2"),
+    (dict(com_height_m=0.0), "com_height_m"),
+    (dict(stride_m=-0.1), "stride_m"),
+    (dict(stride_m=math.nan), "stride_m"),
+    (dict(steps=-1), "steps"),
+    (dict(steps=1.5), "steps"),
+    (dict(steps=True), "steps"),
+    (dict(first_swing_foot="middle"), "first_swing_foot"),
+    (dict(reading="sideways"), "reading"),
+    (dict(foot_y_m=0.03), "foot_y_m"),
+    (dict(initial_com_m=[0.0, 0.0, 0.0]), "initial_com_m"),
+    (dict(control_period_s=1e-6), "control_period_s"),
+    (dict(observer_bandwidth_radps=-1.0), "observer_bandwidth_radps"),
+    (dict(max_foot_lag_m=-0.01), "max_foot_lag_m"),
+    (dict(swing_profile="square"), "swing_profile"),
+    (dict(foot_max_speed_mps=1.0), "foot_max_speed_mps"),
+    (dict(foot_max_speed_mps=-1.0, foot_max_accel_mps2=1.0), "foot_max_speed_mps"),
+    (dict(land_on_circle=1), "land_on_circle"),
+    (dict(mighty_urdf="nope.urdf"), "mighty_urdf"),
+    (dict(full_body={"kp_nm_per_rad": 1.0}), "full_body"),
+])
+def test_bad_field_is_refused_naming_it(fields, field):
+    """validate() raises ConfigError whose message starts with the bad field's name."""
+    with pytest.raises(ConfigError, match=f"^{field}"):
+        WalkConfig(**fields).validate()
+
+
+def test_range_numbers_are_in_the_message():
+    """The message gives the accepted range's numbers (here (0, 1) for r and 0.0001 for the period)."""
+    with pytest.raises(ConfigError, match=r"^r: .*\(0, 1\)"):
+        WalkConfig(r=1.0).validate()
+    with pytest.raises(ConfigError, match=r"^control_period_s: .*0\.0001"):
+        WalkConfig(control_period_s=1e-6).validate()
+    with pytest.raises(ConfigError, match=r"^foot_y_m: .*0\.035"):
+        WalkConfig(foot_y_m=0.03).validate()
+
+
+@pytest.mark.parametrize("fields, field", [
+    (dict(time_step_s=0.0), "full_body.time_step_s"),
+    (dict(time_step_s=0.02), "full_body.time_step_s"),
+    (dict(kp_nm_per_rad=-1.0), "full_body.kp_nm_per_rad"),
+    (dict(contact_touchdown_theta=0.0), "full_body.contact_touchdown_theta"),
+    (dict(contact_touchdown_theta=1.5), "full_body.contact_touchdown_theta"),
+    (dict(force_difference_gain_m_per_ns=-1e-3), "full_body.force_difference_gain_m_per_ns"),
+    (dict(force_difference_leak_s=0.0), "full_body.force_difference_leak_s"),
+    (dict(fall_height_fraction=1.0), "full_body.fall_height_fraction"),
+    (dict(stance_feedback="yes"), "full_body.stance_feedback"),
+    (dict(feedforward_cop_margin_m=0.05), "full_body.feedforward_cop_margin_m"),
+    (dict(momentum_compensation=True), "full_body.momentum_compensation"),
+])
+def test_bad_full_body_field_is_refused_naming_it(fields, field):
+    """Out-of-range full_body fields (and momentum compensation without feed-forward) name the field."""
+    fb = dataclasses.replace(FullBodyConfig(), **fields)
+    with pytest.raises(ConfigError, match=f"^{field.replace('.', '[.]')}"):
+        WalkConfig(full_body=fb).validate()
+
+
+def test_with_overrides_validates_and_refuses_unknown_fields(default_config):
+    """with_overrides gives a validated copy; an unknown field is refused naming it."""
+    c = default_config.with_overrides(stride_m=0.2, steps=3)
+    assert (c.stride_m, c.steps) == (0.2, 3) and default_config.stride_m == 0.3
+    with pytest.raises(ConfigError, match="stride_mm"):
+        default_config.with_overrides(stride_mm=0.2)
+    with pytest.raises(ConfigError, match="^r"):
+        default_config.with_overrides(r=2.0)
+
+
+# ----------------------------------------------------------------------------
+# YAML
+
+
+def test_dump_and_load_round_trip(default_config):
+    """dump_config's text loads back to the same configuration (and an empty text to the defaults)."""
+    text = dump_config(default_config)
+    assert "poles_x" in text and "stride_m" in text and "full_body" in text
+    assert load_config_text(text) == default_config
+    assert load_config_text("") == default_config
+    assert load_config_text("# nothing\n") == default_config
+
+
+def test_fields_left_out_keep_the_given_defaults():
+    """load_config_text with defaults: the text's fields over the defaults' (which are not modified)."""
+    preset = WalkConfig(stride_m=0.1, com_height_m=0.26, steps=4).validate()
+    cfg = load_config_text("steps: 2\nfull_body:\n  kp_nm_per_rad: 150.0\n", defaults=preset)
+    assert (cfg.steps, cfg.stride_m, cfg.com_height_m) == (2, 0.1, 0.26)
+    assert cfg.full_body.kp_nm_per_rad == 150.0 and cfg.full_body.kd_nms_per_rad == FullBodyConfig().kd_nms_per_rad
+    assert preset.steps == 4 and preset.full_body.kp_nm_per_rad == FullBodyConfig().kp_nm_per_rad
+    assert load_config_text(dump_config(preset), defaults=WalkConfig()) == preset
+
+
+def test_load_config_reads_a_file_over_defaults(tmp_path):
+    """load_config(path, defaults=...) reads a file written by dump_config or by hand."""
+    path = tmp_path / "c.yaml"
+    path.write_text("stride_m: 0.2\n")
+    assert load_config(path).stride_m == 0.2
+    assert load_config(path, defaults=WalkConfig(steps=3)).steps == 3
+
+
+@pytest.mark.parametrize("text, token", [
+    ("poles_x: [1.0, -6.0, -10.0]\n", "poles_x"),
+    ("lambda_x: 1.0\n", "lambda_x"),
+    ("r: 0\n", "r"),
+    ("steps: abc\n", "steps"),
+    ("steps: 1.5\n", "steps"),
+    ("first_swing_foot: 3\n", "first_swing_foot"),
+    ("reading: sideways\n", "reading"),
+    ("initial_com_m: [0, 0, 0]\n", "initial_com_m"),
+    ("poles_y: [-2.5, -25]\n", "poles_y"),
+    ("control_period_s: 1.0e-6\n", "control_period_s"),
+    ("stride_m: .nan\n", "stride_m"),
+    ("full_body: 3\n", "full_body"),
+])
+def test_bad_yaml_value_names_the_field(text, token):
+    """A value of the wrong type or out of range raises ConfigError starting with the field's name."""
+    with pytest.raises(ConfigError, match=f"^{token}"):
+        load_config_text(text)
+
+
+@pytest.mark.parametrize("text, token", [
+    ("foo: 1\n", "'foo'"),
+    ("stride_mm: 0.2\n", "'stride_m'"),
+    ("full_body:\n  kp_nm_per_radd: 100\n", "'kp_nm_per_rad'"),
+    ("full_body:\n  kp_nm_per_radd: 100\n", "full_body.kp_nm_per_radd"),
+])
+def test_unknown_yaml_key_is_named_with_the_nearest_field(text, token):
+    """An unknown key is named, and a mistyped one comes with the accepted name it is nearest to."""
+    with pytest.raises(ConfigError, match="^config <string>") as e:
+        load_config_text(text)
+    assert token in str(e.value)
+
+
+@pytest.mark.parametrize("text", ["- 1\n- 2\n", "\tsteps: 1\n", "poles_x: [1\n", "steps: 1\nsteps: 2\n"])
+def test_malformed_yaml_names_the_source(text):
+    """Not a mapping, a tab, an unclosed list, a key given twice: ConfigError naming the source."""
+    with pytest.raises(ConfigError, match="^config bad.yaml"):
+        load_config_text(text, source="bad.yaml")
+
+
+def test_malformed_yaml_gives_the_line():
+    """A YAML syntax error gives its line and column; a key given twice names the key."""
+    with pytest.raises(ConfigError, match=r"line 1, column 1"):
+        load_config_text("\tsteps: 1\n", source="tab.yaml")
+    with pytest.raises(ConfigError, match="'steps'") as e:
+        load_config_text("steps: 1\nsteps: 2\n", source="dup.yaml")
+    assert "line 2" in str(e.value)
+
+
+def test_load_config_file_errors_name_the_file(tmp_path):
+    """A missing, directory, device or non-UTF-8 config file is refused naming the path."""
+    (tmp_path / "adir").mkdir()
+    binary = tmp_path / "binary.yaml"
+    binary.write_bytes(b"\xff\xfe\x00steps: 1\n")
+    for path in (tmp_path / "nope.yaml", tmp_path / "adir", binary, os.devnull):
+        with pytest.raises(ConfigError, match="^config file") as e:
+            load_config(path)
+        assert str(path) in str(e.value)
+
+
+def test_did_you_mean():
+    """did_you_mean names the nearest choice, or nothing when none is near."""
+    assert "'stride_m'" in did_you_mean("stride_mm", ["stride_m", "steps"])
+    assert did_you_mean("zzzz", ["stride_m", "steps"]) == ""
