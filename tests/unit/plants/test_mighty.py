@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import logging
 import math
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -21,7 +22,8 @@ from simreg_drake.plants import mighty
 from tests.helpers.cli import ROOT as REPO_ROOT
 from tests.helpers.cli import subprocess_env
 
-DATA_DIR = REPO_ROOT.parent / "shared" / "mighty"
+DATA_DIR = Path(os.environ.get("SIMREG_MIGHTY_DATA", "/nonexistent"))
+"""The authors' model data of mighty (mighty.ztk), which the repository does not ship (tools/make_mighty_urdf.py)."""
 
 # Joint limits [deg] and motors of mighty.ztk (RoKi), per joint.
 ZTK_JOINTS = {
@@ -270,7 +272,9 @@ def test_loads_from_package_url():
         mighty.add_mighty(plant)
 
 
-@pytest.mark.skipif(not (DATA_DIR / "mighty.ztk").is_file(), reason="no ../shared/mighty data")
+@pytest.mark.skipif(not (DATA_DIR / "mighty.ztk").is_file(),
+                    reason="the authors' model data of mighty is not in the repository; set SIMREG_MIGHTY_DATA "
+                           "to its folder to check models/mighty.urdf against it")
 def test_committed_urdf_is_what_the_tool_writes():
     """tools/make_mighty_urdf.py --check finds models/mighty.urdf up to date with the ztk."""
     done = subprocess.run(
