@@ -19,9 +19,10 @@ from pydrake.multibody.plant import MultibodyPlant
 from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 
 from ..core.gait import SUPPORT_SIZE, Support
-from ..core.rotation import rotation_error
+from ..core.rate_resolver import IkTasks, ik_solve, ik_tick, warm_start
 from ..errors import ConfigError, IkUnreachableWarning
 from ..plants import mighty
+from ..plants.kinematic_model import kinematic_tree, tree_frame
 
 _LOG = logging.getLogger(__name__)
 
@@ -67,15 +68,17 @@ class IkObserver(LeafSystem):
     control tick; a periodic discrete update every ``period_s``
     stores the solution for the current inputs.  ``mighty_positions`` is that
     solution (cached): from q, at most ``max_iterations`` Newton steps of
-    damped, weighted least squares on the plant's own Jacobians
-    (``CalcJacobianCenterOfMassTranslationalVelocity``,
-    ``CalcJacobianSpatialVelocity`` of the sole and torso frames, with
-    respect to v), stopping once every position error is below
+    damped, weighted least squares on the plant's Jacobians (of the COM,
+    and the spatial velocity Jacobians of the sole and torso frames, with
+    respect to v, as Drake's ``CalcJacobianCenterOfMassTranslationalVelocity``
+    and ``CalcJacobianSpatialVelocity`` give them; computed by
+    :mod:`~simreg_drake.core.kinematic_tree` from the plant's constants,
+    the whole solve one compiled call :func:`~simreg_drake.core.rate_resolver.ik_solve`), stopping once every position error is below
     ``tolerance_m`` and every orientation error below ``tolerance_m /
     orientation_length_m``.  Orientation errors are angle-axis vectors
     (rad) scaled by ``orientation_length_m`` (m/rad) so all rows are in
-    metres.  The velocity step is mapped to a position step with
-    ``MultibodyPlant.MapVelocityToQDot`` and the quaternion renormalised.
+    metres.  The velocity step is mapped to a position step as
+    ``MultibodyPlant.MapVelocityToQDot`` does and the quaternion renormalised.
     Joint limits are kept by an active set: a leg joint whose step would
     cross its limit is put on the limit and held there while the others are
     re-solved (so q never leaves the limits); a step is scaled down to at
@@ -96,12 +99,12 @@ class IkObserver(LeafSystem):
     ``com_height_m`` and ``foot_y_m`` (one full InverseKinematics solve, in
     the constructor).
 
-    **Scratch storage.**  The system keeps one plant Context of its own as
-    scratch space for kinematics; it is fully overwritten (all positions)
-    before each use and carries nothing from one call to the next, so two
-    Contexts of this system do not interact (but do not evaluate them from
-    two threads at once).  Everything that evolves (q, the unreachable
-    flag) is in the Context's discrete state.
+    **No scratch storage.**  The kernel is a pure function of its
+    arguments (the plant's constants, read once in the constructor, and the
+    Context's values), so two Contexts of this system do not interact.
+    Everything that evolves (q, the unreachable flag) is in the Context's
+    discrete state.  The constructor's standing pose and
+    :meth:`forward_kinematics` use one plant Context of the system's own.
 
     .. pydrake_system::
 
@@ -130,11 +133,7 @@ class IkObserver(LeafSystem):
             raise ConfigError(f"IkObserver max_iterations: must be an integer >= 1, got {max_iterations!r}")
         self._tol = float(tolerance_m)
         self._unreachable = float(unreachable_m)
-        self._max_iter = max_iterations
-        self._damping2 = float(damping_m) ** 2
-        self._swing_weight = float(swing_weight)
         self._ori_len = float(orientation_length_m)
-        self._max_step = float(max_step_rad)
 
         if not plant.is_finalized():
             raise ConfigError("IkObserver needs a finalized MultibodyPlant")
@@ -144,27 +143,33 @@ class IkObserver(LeafSystem):
         self._instance = plant.GetModelInstanceByName(mighty.MODEL_NAME)
         if plant.num_positions() != plant.num_positions(self._instance):
             raise ConfigError("IkObserver needs a plant holding only mighty")
-        # Scratch storage for kinematics (see the class docstring): fully
-        # overwritten with SetPositions before every use.
+        # For the standing pose and forward_kinematics only (the solve reads the tree).
         self._scratch = plant.CreateDefaultContext()
         self._left = plant.GetFrameByName(mighty.LEFT_SOLE_FRAME, self._instance)
         self._right = plant.GetFrameByName(mighty.RIGHT_SOLE_FRAME, self._instance)
         torso = plant.GetBodyByName(mighty.TORSO_BODY, self._instance)
-        self._torso = torso.body_frame()
         self._nq, self._nv = plant.num_positions(), plant.num_velocities()
         q_base = torso.floating_positions_start()
         v_base = torso.floating_velocities_start_in_v()
         self._quat = slice(q_base, q_base + 4)
         legs = [plant.GetJointByName(n, self._instance) for n in mighty.LEFT_LEG_JOINTS + mighty.RIGHT_LEG_JOINTS]
-        self._leg_q = np.array([j.position_start() for j in legs])
-        self._cols = np.array(list(range(v_base, v_base + 6)) + [j.velocity_start() for j in legs])
-        self._lower = np.array([j.position_lower_limits()[0] for j in legs])
-        self._upper = np.array([j.position_upper_limits()[0] for j in legs])
-        self._n_base = 6
         joints = [plant.GetJointByName(n, self._instance) for n in mighty.JOINT_NAMES]
         self._joint_q = np.array([j.position_start() for j in joints])
         self._joint_lower = np.array([j.position_lower_limits()[0] for j in joints])
         self._joint_upper = np.array([j.position_upper_limits()[0] for j in joints])
+        self._tree, index = kinematic_tree(plant)
+        frames = [tree_frame(plant, index, f) for f in (self._left, self._right, torso.body_frame())]
+        self._tasks = IkTasks(
+            frame_body=np.array([f[0] for f in frames], dtype=np.int64),
+            frame_R=np.array([f[1] for f in frames]), frame_p=np.array([f[2] for f in frames]),
+            cols=np.array(list(range(v_base, v_base + 6)) + [j.velocity_start() for j in legs], dtype=np.int64),
+            quat_start=int(q_base), leg_q=np.array([j.position_start() for j in legs], dtype=np.int64),
+            leg_lower=np.array([j.position_lower_limits()[0] for j in legs]),
+            leg_upper=np.array([j.position_upper_limits()[0] for j in legs]),
+            joint_q=self._joint_q.astype(np.int64), joint_lower=self._joint_lower, joint_upper=self._joint_upper,
+            tolerance_m=self._tol, max_iterations=int(max_iterations), damping2=float(damping_m) ** 2,
+            swing_weight=float(swing_weight), orientation_length_m=self._ori_len, max_step_rad=float(max_step_rad))
+        self._tree_fields, self._tasks_fields = tuple(self._tree), tuple(self._tasks)
 
         q0 = mighty.standing_pose(plant, self._scratch, com_height_m, foot_y_m, model_instance=self._instance)
         q0[self._joint_q] = np.clip(q0[self._joint_q], self._joint_lower, self._joint_upper)
@@ -227,110 +232,17 @@ class IkObserver(LeafSystem):
                 self._right.CalcPoseInWorld(ctx).translation())
 
     # --------------------------------------------------------------- the solve
-    def _task_residual(self, q, com_d, feet_d):
-        """Task errors at q: (rows (18), com err, foot err, orientation err (rad)); sets the scratch q."""
-        plant, ctx = self._plant, self._scratch
-        plant.SetPositions(ctx, q)
-        com = plant.CalcCenterOfMassPositionInWorld(ctx, [self._instance])
-        X_L = self._left.CalcPoseInWorld(ctx)
-        X_R = self._right.CalcPoseInWorld(ctx)
-        R_B = self._torso.CalcPoseInWorld(ctx).rotation().matrix()
-        e_com = com_d - com
-        e_pl = feet_d[0:3] - X_L.translation()
-        e_pr = feet_d[3:6] - X_R.translation()
-        e_rl = rotation_error(X_L.rotation().matrix())
-        e_rr = rotation_error(X_R.rotation().matrix())
-        e_rb = rotation_error(R_B)
-        L = self._ori_len
-        rows = np.concatenate([e_com, L * e_rl, e_pl, L * e_rr, e_pr, L * e_rb])
-        ori = max(np.linalg.norm(e_rl), np.linalg.norm(e_rr), np.linalg.norm(e_rb))
-        return rows, float(np.linalg.norm(e_com)), float(max(np.linalg.norm(e_pl), np.linalg.norm(e_pr))), ori
-
-    def _task_jacobian(self):
-        """The 18 x 18 task Jacobian (rows as in _task_residual, free velocity columns) at the scratch q."""
-        J_com, J_l, J_r, J_b = mighty.task_jacobians(self._plant, self._scratch, (self._left, self._right),
-                                                     self._torso, com_instances=[self._instance])
-        L = self._ori_len
-        J = np.vstack([J_com, L * J_l[0:3], J_l[3:6], L * J_r[0:3], J_r[3:6], L * J_b[0:3]])
-        return J[:, self._cols]
-
-    def _dls_step(self, q, J, e, weights):
-        """Weighted damped least-squares step (free velocities) that keeps the legs within limits."""
-        Jw = J * weights[:, None]
-        ew = e * weights
-        n = Jw.shape[1]
-        nb = self._n_base
-        q_leg = q[self._leg_q]
-        free = np.ones(n, dtype=bool)
-        dv = np.zeros(n)
-        for _ in range(n - nb + 1):
-            A = Jw[:, free]
-            r = ew - Jw[:, ~free] @ dv[~free]
-            H = A.T @ A
-            H[np.diag_indices_from(H)] += self._damping2
-            dv[free] = np.linalg.solve(H, A.T @ r)
-            new = q_leg + dv[nb:]
-            out = free[nb:] & ((new > self._upper) | (new < self._lower))
-            if not out.any():
-                break
-            # Put each joint that would cross a limit on it and hold it there.
-            idx = np.flatnonzero(out)
-            dv[nb + idx] = np.clip(new[idx], self._lower[idx], self._upper[idx]) - q_leg[idx]
-            free[nb + idx] = False
-        # Scale the whole step (toward q, so still within the limits) to a trust region.
-        biggest = max(float(np.max(np.abs(dv[nb:]))) if n > nb else 0.0,
-                      float(np.max(np.abs(dv[0:3]))),
-                      float(np.max(np.abs(dv[3:6]))) / self._ori_len)
-        if biggest > self._max_step:
-            dv *= self._max_step / biggest
-        return dv
-
-    def _integrate(self, q, dv_free):
-        """q advanced by the velocity step (quaternion via MapVelocityToQDot, renormalised, limits clamped)."""
-        dv = np.zeros(self._nv)
-        dv[self._cols] = dv_free
-        qdot = self._plant.MapVelocityToQDot(self._scratch, dv)  # the scratch holds q (see _task_residual)
-        q_new = q + qdot
-        q_new[self._quat] /= np.linalg.norm(q_new[self._quat])
-        q_new[self._leg_q] = np.clip(q_new[self._leg_q], self._lower, self._upper)
-        return q_new
-
     def solve(self, q_start, desired_com, foot_positions, grounded=(True, True)):
         """IK from q_start: (q, com error (m), foot error (m), orientation error (rad)).
 
-        Pure with respect to the system (uses only the scratch context).
-        ``grounded``: which soles are on the ground (the other weighs
-        ``swing_weight``).
+        Pure (:func:`~simreg_drake.core.rate_resolver.ik_solve`).  ``grounded``: which
+        soles are on the ground (the other weighs ``swing_weight``).
         """
-        com_d = np.asarray(desired_com, dtype=float)
-        feet_d = np.asarray(foot_positions, dtype=float)
-        q = np.array(q_start, dtype=float)
-        if not (np.all(np.isfinite(com_d)) and np.all(np.isfinite(feet_d)) and np.all(np.isfinite(q))):
-            return q, math.inf, math.inf, math.inf
-        # Rows: COM 0:3, left sole orientation 3:6 and position 6:9, right 9:12 and 12:15, torso 15:18.
-        w = np.ones(18)
-        if grounded[1] and not grounded[0]:
-            w[6:9] = self._swing_weight    # the left sole swings
-        elif grounded[0] and not grounded[1]:
-            w[12:15] = self._swing_weight  # the right sole swings
-        tol_ori = self._tol / self._ori_len
-        previous = math.inf
-        for it in range(self._max_iter + 1):
-            e, com_err, foot_err, ori_err = self._task_residual(q, com_d, feet_d)
-            if (com_err < self._tol and foot_err < self._tol and ori_err < tol_ori) or it == self._max_iter:
-                break
-            # Stalled on an unreachable target: more iterations this tick gain nothing.
-            cost = float(np.linalg.norm(e * w))
-            if cost > 0.99 * previous:
-                break
-            previous = cost
-            J = self._task_jacobian()
-            dv = self._dls_step(q, J, e, w)
-            q_new = self._integrate(q, dv)
-            if not np.all(np.isfinite(q_new)):  # cannot happen with finite data; never publish NaN
-                break
-            q = q_new
-        return q, com_err, foot_err, ori_err
+        out = ik_solve(self._tree, self._tasks, np.array(q_start, dtype=float),
+                       np.asarray(desired_com, dtype=float), np.asarray(foot_positions, dtype=float),
+                       bool(grounded[0]), bool(grounded[1]))
+        nq = self._nq
+        return out[:nq], float(out[nq]), float(out[nq + 1]), float(out[nq + 2])
 
     # ------------------------------------------------------------- callbacks
     def _grounded(self, context):
@@ -339,13 +251,11 @@ class IkObserver(LeafSystem):
         return Support(*self.support_input.Eval(context).tolist()).grounded()
 
     def _calc_solution(self, context, value):
-        q, com_err, foot_err, ori_err = self.solve(
-            self.warm_start(context), self.desired_com_input.Eval(context),
-            self.foot_positions_input.Eval(context), self._grounded(context))
-        out = np.empty(self._solution_size)
-        out[:self._nq] = q
-        out[self._nq:] = (com_err, foot_err, ori_err)
-        value.set_value(out)
+        left, right = self._grounded(context)
+        value.set_value(ik_tick(
+            self._tree_fields, self._tasks_fields, context.get_discrete_state(self._q_index).get_value(),
+            context.get_discrete_state(self._q_prev_index).get_value(), self.desired_com_input.Eval(context),
+            self.foot_positions_input.Eval(context), left, right))
 
     def warm_start(self, context) -> np.ndarray:
         """The tick's first guess: q + (q - q_prev), the last two solutions extrapolated (within the limits).
@@ -353,11 +263,8 @@ class IkObserver(LeafSystem):
         Targets that move smoothly then need about one Newton step a tick
         instead of two; the solution is the same to the tolerance.
         """
-        q = context.get_discrete_state(self._q_index).get_value()
-        start = 2.0 * q - context.get_discrete_state(self._q_prev_index).get_value()
-        start[self._quat] /= np.linalg.norm(start[self._quat])
-        start[self._joint_q] = np.clip(start[self._joint_q], self._joint_lower, self._joint_upper)
-        return start
+        return warm_start(self._tasks, context.get_discrete_state(self._q_index).get_value(),
+                          context.get_discrete_state(self._q_prev_index).get_value())
 
     def _solution(self, context) -> np.ndarray:
         return self._solution_cache.Eval(context)
