@@ -4,7 +4,7 @@ import math
 
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from ..core.gait import (DOUBLE, GAIT_STATE_SIZE, LEFT, RIGHT, SETTLED, SINGLE, STOPPING, SUPPORT_SIZE, WALKING,
+from ..core.gait import (DOUBLE, GAIT_STATE_SIZE, LEFT, RIGHT, SETTLED, SINGLE, STOPPING, WALKING,
                          GaitState)
 from ..core.polygon import Sole, inside_edges, sole_edges
 from ..core.swing import landing_radius, swing_progress
@@ -40,7 +40,11 @@ class GaitTransition(LeafSystem):
       (``modified``).
 
     ``touchdown`` is 1 during the tick whose update lands the foot, so the
-    simulated regulator can reset its ZMP in the same tick.  Arguments:
+    simulated regulator can reset its ZMP in the same tick.  ``support`` is
+    the gait state's :class:`~simreg_drake.core.gait.Support`, kept as a
+    discrete state group of its own that the update writes with the gait
+    state (so that port, read by half the Diagram, is a state output port:
+    no Python call to read it).  Arguments:
     ``sole`` the controller's sole rectangle, ``stride_m`` s and ``r`` of
     eq. (10)-(11), ``initial_feet`` ((left x, y), (right x, y)) in m,
     ``first_swing_foot`` ``"left"`` or ``"right"``.
@@ -76,14 +80,15 @@ class GaitTransition(LeafSystem):
         self.filtered_foot_positions_input = self.DeclareVectorInputPort("filtered_foot_positions", 4)
         # Optional (the full body): which feet the plant reports on the ground, 1/0 (left, right).
         self.foot_contact_input = self.DeclareVectorInputPort("foot_contact", 2)
-        self._state_index = self.DeclareDiscreteState(BasicVector(list(self.initial_gait_state())))
+        g0 = self.initial_gait_state()
+        self._state_index = self.DeclareDiscreteState(BasicVector(list(g0)))
+        self._support_index = self.DeclareDiscreteState(BasicVector(list(g0.support())))
         xd = {self.xd_ticket()}
         feet = {self.filtered_foot_positions_input.ticket(), self.foot_contact_input.ticket()}
         self.gait_state_output = self.DeclareStateOutputPort("gait_state", self._state_index)
         self.reference_com_output = self.DeclareVectorOutputPort(
             "reference_com", 2, self._calc_reference_com, prerequisites_of_calc=xd | feet)
-        self.support_output = self.DeclareVectorOutputPort(
-            "support", SUPPORT_SIZE, self._calc_support, prerequisites_of_calc=xd)
+        self.support_output = self.DeclareStateOutputPort("support", self._support_index)
         self.touchdown_output = self.DeclareVectorOutputPort(
             "touchdown", 1, self._calc_touchdown, prerequisites_of_calc=xd | feet)
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
@@ -128,9 +133,6 @@ class GaitTransition(LeafSystem):
             theta = self._progress(g, self.filtered_foot_positions_input.Eval(context).tolist())
             ref_y = (1.0 - theta) * g.ref_y + theta * g.kick0_y
         output.SetFromVector((g.ref_x, ref_y))
-
-    def _calc_support(self, context, output):
-        output.SetFromVector(self._state(context).support())
 
     def _calc_touchdown(self, context, output):
         g = self._state(context)
@@ -178,3 +180,4 @@ class GaitTransition(LeafSystem):
         else:
             return
         discrete_state.get_mutable_vector(self._state_index).SetFromVector(g)
+        discrete_state.get_mutable_vector(self._support_index).SetFromVector(g.support())

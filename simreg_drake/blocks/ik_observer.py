@@ -174,6 +174,12 @@ class IkObserver(LeafSystem):
         q0 = mighty.standing_pose(plant, self._scratch, com_height_m, foot_y_m, model_instance=self._instance)
         q0[self._joint_q] = np.clip(q0[self._joint_q], self._joint_lower, self._joint_upper)
         self._q0 = q0
+        # Compile (or load from numba's cache) the tick's kernel now rather than in the first tick, for the
+        # argument types of the tick: the Context's state as read-only arrays, the inputs as arrays.
+        com0, left0, right0 = self.forward_kinematics(q0)
+        state = q0.copy()
+        state.flags.writeable = False
+        ik_tick(self._tree_fields, self._tasks_fields, state, state, com0, np.concatenate([left0, right0]), True, True)
 
         self.desired_com_input = self.DeclareVectorInputPort("desired_com", 3)
         self.foot_positions_input = self.DeclareVectorInputPort("foot_positions", 6)

@@ -1,11 +1,10 @@
 """Desired ZMP: the simulated ZMP moved into the real support region (Fig. 3)."""
 
 import numpy as np
-from pydrake.common.value import AbstractValue
-from pydrake.systems.framework import LeafSystem, ValueProducer
+from pydrake.systems.framework import LeafSystem
 
-from ..core.gait import SUPPORT_SIZE, support_region
-from ..core.polygon import Sole, polygon_edges, project_edges
+from ..core.gait import SUPPORT_SIZE, support_region, support_region_edges
+from ..core.polygon import Sole, project_edges
 
 
 class ZmpSaturator(LeafSystem):
@@ -32,27 +31,17 @@ class ZmpSaturator(LeafSystem):
         self._sole = tuple(sole)
         self.simulated_zmp_input = self.DeclareVectorInputPort("simulated_zmp", 2)
         self.support_input = self.DeclareVectorInputPort("support", SUPPORT_SIZE)
-        # The polygon depends only on the support vector (a function of the gait
-        # state), which changes a dozen times a walk: this cache entry holds
-        # (support, edges) and rebuilds the hull only when the support differs.
-        self.support_region_cache = self.DeclareCacheEntry(
-            "support_region", ValueProducer(allocate=lambda: AbstractValue.Make((None, ())),
-                                            calc=self._calc_support_region),
-            prerequisites_of_calc={self.support_input.ticket()})
+        # The polygon depends only on the support vector (a function of the gait state), which changes a
+        # dozen times a walk: support_region_edges memoises the hull by value (a pure function).
         self.desired_zmp_output = self.DeclareVectorOutputPort(
             "desired_zmp", 2, self._calc_desired_zmp,
-            prerequisites_of_calc={self.simulated_zmp_input.ticket(), self.support_region_cache.ticket()})
+            prerequisites_of_calc={self.simulated_zmp_input.ticket(), self.support_input.ticket()})
 
     def region(self, support) -> np.ndarray:
         """The support polygon (CCW (n, 2), m) of a ``support`` vector."""
         return support_region(support, *self._sole)
 
-    def _calc_support_region(self, context, value):
-        support = tuple(self.support_input.Eval(context).tolist())
-        if value.get_value()[0] != support:
-            value.set_value((support, polygon_edges(support_region(support, *self._sole))))
-
     def _calc_desired_zmp(self, context, output):
-        edges = self.support_region_cache.Eval(context)[1]
+        edges = support_region_edges(self.support_input.Eval(context).tolist(), *self._sole)
         qx, qy = self.simulated_zmp_input.Eval(context).tolist()
         output.SetFromVector(project_edges(edges, qx, qy))

@@ -9,9 +9,10 @@ within what the soles and the ankle motors hold, the joint torques, and the
 angular momentum's ZMP offset.  Kinematics and dynamics come from
 :mod:`~simreg_drake.core.kinematic_tree`.
 
-State vector x (the system's discrete state): [task (9: desired COM, left
-sole, right sole; m), task rate (9, m/s), L (3, kg m^2/s, about the COM),
-dL/dt (3, filtered), actuation (nu, N m), ZMP offset (2, m), ticks seen (1)].
+The update's memory x (the system's discrete state but its outputs):
+[task (9: desired COM, left sole, right sole; m), task rate (9, m/s), L (3,
+kg m^2/s, about the COM), dL/dt (3, filtered), ticks seen (1)]; the update
+returns [the next memory (25), actuation (nu, N m), ZMP offset (2, m)].
 """
 
 import math
@@ -26,6 +27,8 @@ from .kinematic_tree import (KinematicTree, _point_acceleration, accelerations, 
 
 TASK_SIZE = 9
 """Desired COM (3) and sole positions (6)."""
+MEMORY_SIZE = 25
+"""The update's memory: task, task rate, L, dL/dt, ticks seen."""
 
 
 class FeedForwardModel(NamedTuple):
@@ -230,8 +233,9 @@ def double_support_wrench(model, J_left, J_right, soles, base_force, zmp):
 
 @njit(cache=True)
 def feedforward_update(tree_fields, model_fields, x, task, q, left_grounded, right_grounded, zmp, ik_error_m):
-    """The next state (see the module docstring) from the state ``x``, this tick's ``task`` (9, m), the IK's
-    pose ``q``, the grounded feet, the desired ``zmp`` (2, m) and the IK's larger residual ``ik_error_m``.
+    """[the next memory, actuation, ZMP offset] (see the module docstring) from the memory ``x``, this tick's
+    ``task`` (9, m), the IK's pose ``q``, the grounded feet, the desired ``zmp`` (2, m) and the IK's larger
+    residual ``ik_error_m``.
 
     ``tree_fields`` and ``model_fields``: the :class:`~simreg_drake.core.kinematic_tree.KinematicTree`
     and the :class:`FeedForwardModel` as plain tuples (``tuple(tree)``): numba
@@ -245,8 +249,8 @@ def feedforward_update(tree_fields, model_fields, x, task, q, left_grounded, rig
 def _feedforward_update(tree, model, x, task, q, left_grounded, right_grounded, zmp, ik_error_m):
     T = model.period_s
     nu = model.actuated.shape[0]
-    u0 = 24
-    seen = x[-1]
+    u0 = MEMORY_SIZE
+    seen = x[24]
     rate = (task - x[0:9]) / T if seen >= 1 else np.zeros(9)
     accel = (rate - x[9:18]) / T if seen >= 2 else np.zeros(9)
     R, p, h, o = poses(tree, q)
@@ -325,7 +329,7 @@ def _feedforward_update(tree, model, x, task, q, left_grounded, right_grounded, 
     ox, oy = Ldot[1] / model.weight_n, -Ldot[0] / model.weight_n
     if not (math.isfinite(ox) and math.isfinite(oy)):
         ox = oy = 0.0
-    out = x.copy()
+    out = np.empty(MEMORY_SIZE + nu + 2)
     out[0:9] = task
     out[9:18] = rate
     out[18:21] = L
@@ -333,5 +337,5 @@ def _feedforward_update(tree, model, x, task, q, left_grounded, right_grounded, 
     out[u0:u0 + nu] = u
     out[u0 + nu] = ox
     out[u0 + nu + 1] = oy
-    out[-1] = min(seen + 1.0, 3.0)
+    out[24] = min(seen + 1.0, 3.0)
     return out

@@ -10,11 +10,12 @@ property chain about twice as slow) and build new ones with ``_replace``.
 Positions are world x/y in metres.
 """
 
+import functools
 from typing import NamedTuple
 
 import numpy as np
 
-from .polygon import convex_hull, sole_polygon
+from .polygon import convex_hull, polygon_edges, sole_polygon
 
 DOUBLE, SINGLE = 0.0, 1.0
 """``GaitState.phase``: double support, single support (a kicking foot in the air)."""
@@ -132,3 +133,18 @@ def support_region(support, toe: float, heel: float, side: float) -> np.ndarray:
     if not corners:
         raise ValueError("support: no sole on the ground")
     return convex_hull(np.vstack(corners))
+
+
+@functools.lru_cache(maxsize=256)
+def _support_region_edges(support: tuple, toe: float, heel: float, side: float) -> tuple:
+    return polygon_edges(support_region(support, toe, heel, side))
+
+
+def support_region_edges(support, toe: float, heel: float, side: float) -> tuple:
+    """:func:`~simreg_drake.core.polygon.polygon_edges` of :func:`support_region`, memoised by value.
+
+    A walk has a few dozen supports, each read at every tick of its phase;
+    the memo of this pure function (bounded) rebuilds each hull once.
+    ``support`` a sequence of floats (a port's ``tolist()``).
+    """
+    return _support_region_edges(tuple(support), toe, heel, side)

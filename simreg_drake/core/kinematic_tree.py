@@ -346,6 +346,49 @@ def velocities(tree, R, p, h, o, v):
 
 
 @njit(cache=True)
+def com_velocity(tree, R, p, w, vo):
+    """(3,) m/s: the velocity of the whole tree's centre of mass, world (``w``, ``vo`` from :func:`velocities`)."""
+    c = body_coms(tree, R, p)
+    total = 0.0
+    v = np.zeros(3)
+    for b in range(tree.parent.shape[0]):
+        m = tree.mass[b]
+        if m == 0.0:
+            continue
+        total += m
+        r0, r1, r2 = c[b, 0] - p[b, 0], c[b, 1] - p[b, 1], c[b, 2] - p[b, 2]
+        w0, w1, w2 = w[b, 0], w[b, 1], w[b, 2]
+        v[0] += m * (vo[b, 0] + (w1 * r2 - w2 * r1))
+        v[1] += m * (vo[b, 1] + (w2 * r0 - w0 * r2))
+        v[2] += m * (vo[b, 2] + (w0 * r1 - w1 * r0))
+    return v / total
+
+
+@njit(cache=True)
+def com_and_frames(tree_fields, x, frame_body, frame_R, frame_p):
+    """[COM (3, m), COM velocity (3, m/s), the origins of the frames (3 each, m)] at the state x = [q, v], world.
+
+    ``tree_fields``: a :class:`KinematicTree` as a plain tuple (``tuple(tree)``,
+    the cheaper argument); ``frame_body`` (k,), ``frame_R`` (k, 3, 3),
+    ``frame_p`` (k, 3): the frames (k may be 0).  The measurement of
+    :class:`~simreg_drake.plants.com_estimator.ComEstimator`, one call a tick.
+    """
+    tree = KinematicTree(*tree_fields)
+    q = x[:tree.nq]
+    v = x[tree.nq:tree.nq + tree.nv]
+    R, p, h, o = poses(tree, q)
+    w, vo = velocities(tree, R, p, h, o, v)
+    k = frame_body.shape[0]
+    out = np.empty(6 + 3 * k)
+    out[0:3] = com_position(tree, R, p)
+    out[3:6] = com_velocity(tree, R, p, w, vo)
+    for f in range(k):
+        _, p_WF = frame_pose(R, p, frame_body[f], frame_R[f], frame_p[f])
+        out[6 + 3 * f:9 + 3 * f] = p_WF
+    return out
+
+
+@njit(cache=True)
 def accelerations(tree, p, h, o, w, v, vdot):
     """(alpha (nb, 3) rad/s^2, ao (nb, 3) m/s^2): angular accelerations and origin accelerations, world.
 

@@ -7,8 +7,8 @@ import numpy as np
 
 from ..config import WalkConfig
 from ..core.foot_location import iota, self_collision_transform, step_target
-from ..core.gait import DOUBLE, LEFT, RIGHT, SETTLED, SINGLE, STOPPING, WALKING, GaitState, support_region
-from ..core.polygon import inside_edges, polygon_edges, project_edges, sole_edges
+from ..core.gait import DOUBLE, LEFT, RIGHT, SETTLED, SINGLE, STOPPING, WALKING, GaitState, support_region_edges
+from ..core.polygon import inside_edges, project_edges, sole_edges
 from ..core.regulator import regulator_gains, zmp_rate
 from ..core.swing import landing_radius, swing_height, swing_progress
 from ..sim.results import WalkResult
@@ -66,15 +66,10 @@ def bare_walk(config: WalkConfig, duration_s: float) -> WalkResult:
         g = g._replace(ref_x=px + r_s, ref_y=py)
     hold = list(feet0)
 
-    regions = {}
-
     def desired(zx, zy, gg):
-        # Support vector and desired ZMP (the support polygon cached by value).
+        # Support vector and desired ZMP (the support polygon memoised by value).
         sup = tuple(gg.support())
-        edges = regions.get(sup)
-        if edges is None:
-            edges = regions[sup] = polygon_edges(support_region(sup, toe, heel, side))
-        return sup, project_edges(edges, zx, zy)
+        return sup, project_edges(support_region_edges(sup, toe, heel, side), zx, zy)
 
     sup, (zdx, zdy) = desired(zsx, zsy, g)
     log_t, log_ref, log_com, log_zs, log_zd, log_hold, log_feet, log_g, log_sup, log_obs = (

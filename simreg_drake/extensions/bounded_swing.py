@@ -54,7 +54,8 @@ class BoundedFootTrajectory(LeafSystem):
     Replaces :class:`~simreg_drake.blocks.low_pass_filter.FootTargetFilter` (same
     ports) when ``foot_max_speed_mps`` and ``foot_max_accel_mps2`` are set.
     ``size`` channels in (x, y) pairs, one pair per foot (m, world).
-    Discrete state [positions, velocities], updated every ``period_s``.
+    Discrete state: the positions (the output, a state output port) and
+    the velocities, updated every ``period_s``.
 
     .. pydrake_system::
 
@@ -75,26 +76,27 @@ class BoundedFootTrajectory(LeafSystem):
             raise ConfigError(f"BoundedFootTrajectory size: must be even (x, y pairs), got {size}")
         self._period, self._vmax, self._amax, self._n = period_s, max_speed_mps, max_accel_mps2, size
         self.foot_targets_input = self.DeclareVectorInputPort("foot_targets", size)
-        self._state_index = self.DeclareDiscreteState(BasicVector(np.zeros(2 * size)))
-        self.filtered_foot_positions_output = self.DeclareVectorOutputPort(
-            "filtered_foot_positions", size, self._calc, prerequisites_of_calc={self.xd_ticket()})
+        self._position_index = self.DeclareDiscreteState(BasicVector(np.zeros(size)))
+        self._velocity_index = self.DeclareDiscreteState(BasicVector(np.zeros(size)))
+        self.filtered_foot_positions_output = self.DeclareStateOutputPort("filtered_foot_positions",
+                                                                          self._position_index)
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
 
     def set_steady_output(self, context, value) -> None:
         """Puts every foot at rest on ``value`` in this system's (sub)context."""
-        x = np.zeros(2 * self._n)
-        x[:self._n] = np.asarray(value, dtype=float)
-        context.get_mutable_discrete_state(self._state_index).SetFromVector(x)
-
-    def _calc(self, context, output):
-        output.SetFromVector(context.get_discrete_state(self._state_index).get_value()[:self._n])
+        context.get_mutable_discrete_state(self._position_index).SetFromVector(np.asarray(value, dtype=float))
+        context.get_mutable_discrete_state(self._velocity_index).SetFromVector(np.zeros(self._n))
 
     def _update(self, context, discrete_state):
-        x = context.get_discrete_state(self._state_index).get_value().tolist()
+        p = context.get_discrete_state(self._position_index).get_value().tolist()
+        v = context.get_discrete_state(self._velocity_index).get_value().tolist()
         t = self.foot_targets_input.Eval(context).tolist()
-        n = self._n
-        for k in range(0, n, 2):
-            (x[k], x[k + 1]), (x[n + k], x[n + k + 1]) = bounded_step(
-                (x[k], x[k + 1]), (x[n + k], x[n + k + 1]), (t[k], t[k + 1]),
-                self._vmax, self._amax, self._period)
-        discrete_state.get_mutable_vector(self._state_index).SetFromVector(x)
+        p_new, v_new = p[:], v[:]
+        for k in range(0, self._n, 2):
+            (p_new[k], p_new[k + 1]), (v_new[k], v_new[k + 1]) = bounded_step(
+                (p[k], p[k + 1]), (v[k], v[k + 1]), (t[k], t[k + 1]), self._vmax, self._amax, self._period)
+        # A foot at rest on its target (most ticks for the standing foot, all of them standing) writes nothing.
+        if p_new != p:
+            discrete_state.get_mutable_vector(self._position_index).SetFromVector(p_new)
+        if v_new != v:
+            discrete_state.get_mutable_vector(self._velocity_index).SetFromVector(v_new)

@@ -3,7 +3,7 @@
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from ..core.feedforward_torques import FeedForwardModel, feedforward_update
+from ..core.feedforward_torques import MEMORY_SIZE, FeedForwardModel, feedforward_update
 from ..core.gait import SUPPORT_SIZE, Support
 from ..errors import ConfigError
 from ..plants import mighty
@@ -106,34 +106,33 @@ class InverseDynamicsFeedForward(LeafSystem):
             period_s=float(period_s), momentum_filter=min(1.0, period_s / momentum_filter_s),
             ik_tolerance_m=float(ik_tolerance_m), weight_n=float(plant.CalcTotalMass(ctx) * gravity_mps2))
         self._fields = (tuple(self._tree), tuple(self._model))
+        # Compile (or load from numba's cache) the tick's kernel now rather than in the first tick, for the
+        # argument types of the tick: the Context's state a read-only array, the inputs arrays.
+        state = np.zeros(MEMORY_SIZE)
+        state.flags.writeable = False
+        feedforward_update(*self._fields, state, np.zeros(9), plant.GetPositions(ctx), True, True, np.zeros(2), 0.0)
         self.mighty_positions_input = self.DeclareVectorInputPort("mighty_positions", self._nq)
         self.desired_com_input = self.DeclareVectorInputPort("desired_com", 3)
         self.foot_positions_input = self.DeclareVectorInputPort("foot_positions", 6)
         self.support_input = self.DeclareVectorInputPort("support", SUPPORT_SIZE)
         self.desired_zmp_input = self.DeclareVectorInputPort("desired_zmp", 2)
         self.ik_error_input = self.DeclareVectorInputPort("ik_error", 2)
-        # [task (9), task rate (9), L (3), dL/dt (3), actuation (nu), zmp offset (2), ticks seen (1)]
-        self._u0 = 24
-        self._state_index = self.DeclareDiscreteState(BasicVector(np.zeros(24 + self._nu + 3)))
-        deps = {self.xd_ticket()}
-        self.actuation_output = self.DeclareVectorOutputPort(
-            "actuation", self._nu, self._calc_actuation, prerequisites_of_calc=deps)
-        self.zmp_offset_output = self.DeclareVectorOutputPort(
-            "zmp_offset", 2, self._calc_offset, prerequisites_of_calc=deps)
+        # The update's memory [task (9), task rate (9), L (3), dL/dt (3), ticks seen (1)], and the outputs as
+        # state of their own (state output ports: no Python call to read them).
+        self._memory_index = self.DeclareDiscreteState(BasicVector(np.zeros(MEMORY_SIZE)))
+        self._actuation_index = self.DeclareDiscreteState(BasicVector(np.zeros(self._nu)))
+        self._offset_index = self.DeclareDiscreteState(BasicVector(np.zeros(2)))
+        self.actuation_output = self.DeclareStateOutputPort("actuation", self._actuation_index)
+        self.zmp_offset_output = self.DeclareStateOutputPort("zmp_offset", self._offset_index)
         self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._update)
-
-    def _calc_actuation(self, context, output):
-        x = context.get_discrete_state(self._state_index).get_value()
-        output.SetFromVector(x[self._u0:self._u0 + self._nu])
-
-    def _calc_offset(self, context, output):
-        x = context.get_discrete_state(self._state_index).get_value()
-        output.SetFromVector(x[self._u0 + self._nu:self._u0 + self._nu + 2])
 
     def _update(self, context, discrete_state):
         left, right = Support(*self.support_input.Eval(context).tolist()).grounded()
         task = np.concatenate([self.desired_com_input.Eval(context), self.foot_positions_input.Eval(context)])
-        x = feedforward_update(*self._fields, context.get_discrete_state(self._state_index).get_value(),
+        x = feedforward_update(*self._fields, context.get_discrete_state(self._memory_index).get_value(),
                                task, self.mighty_positions_input.Eval(context), left, right,
-                               self.desired_zmp_input.Eval(context), float(max(self.ik_error_input.Eval(context))))
-        discrete_state.get_mutable_vector(self._state_index).SetFromVector(x)
+                               self.desired_zmp_input.Eval(context), max(self.ik_error_input.Eval(context).tolist()))
+        m, n = MEMORY_SIZE, MEMORY_SIZE + self._nu
+        discrete_state.get_mutable_vector(self._memory_index).SetFromVector(x[:m])
+        discrete_state.get_mutable_vector(self._actuation_index).SetFromVector(x[m:n])
+        discrete_state.get_mutable_vector(self._offset_index).SetFromVector(x[n:])

@@ -2,7 +2,12 @@
 
 import numpy as np
 from pydrake.common.value import AbstractValue
+from pydrake.multibody.tree import ModelInstanceIndex
 from pydrake.systems.framework import LeafSystem, ValueProducer
+
+from ..core.kinematic_tree import com_and_frames
+from ..errors import ConfigError
+from .kinematic_model import kinematic_tree, tree_frame
 
 
 class ComEstimator(LeafSystem):
@@ -12,8 +17,12 @@ class ComEstimator(LeafSystem):
     simulated regulator and the transitions take, and ``com_position``
     [x, y, z] (m, world); given ``sole_frames`` (left, right) also
     ``sole_positions`` [left x, y, z, right x, y, z] (m, world), the soles'
-    frame origins.  Exact (no noise) from the plant state.  A scratch
-    plant context, fully overwritten before each use, holds the kinematics.
+    frame origins.  Exact (no noise) from the plant state: the compiled
+    kinematics of :func:`~simreg_drake.core.kinematic_tree.com_and_frames`
+    on the plant's constants (what ``CalcCenterOfMassPositionInWorld``,
+    ``CalcCenterOfMassTranslationalVelocityInWorld`` and the frames'
+    ``CalcPoseInWorld`` give), one call a tick.  ``model_instances`` must
+    hold every body of the plant that has mass (mighty's plant: mighty).
 
     .. pydrake_system::
 
@@ -28,16 +37,32 @@ class ComEstimator(LeafSystem):
 
     def __init__(self, plant, model_instances, sole_frames=None):
         super().__init__()
-        self._plant = plant
-        self._instances = list(model_instances)
-        self._scratch = plant.CreateDefaultContext()
-        self._soles = list(sole_frames) if sole_frames is not None else []
-        if self._soles and len(self._soles) != 2:
-            raise ValueError(f"sole_frames: needs the (left, right) sole frames, got {len(self._soles)}")
+        instances = {int(i) for i in model_instances}
+        ctx = plant.CreateDefaultContext()
+        world = plant.world_body().index()
+        others = []
+        for k in range(plant.num_model_instances()):
+            instance = ModelInstanceIndex(k)
+            if k in instances:
+                continue
+            others += [plant.get_body(i).name() for i in plant.GetBodyIndices(instance)
+                       if i != world and plant.get_body(i).get_mass(ctx) > 0.0]
+        if others:
+            raise ConfigError(f"ComEstimator model_instances: must hold every body with mass of the plant; "
+                              f"{others[:3]} are outside them")
+        soles = list(sole_frames) if sole_frames is not None else []
+        if soles and len(soles) != 2:
+            raise ConfigError(f"ComEstimator sole_frames: needs the (left, right) sole frames, got {len(soles)}")
+        tree, index = kinematic_tree(plant)
+        frames = [tree_frame(plant, index, f) for f in soles]
+        self._kernel_args = (tuple(tree), np.array([f[0] for f in frames], dtype=np.int64),
+                             np.array([f[1] for f in frames]).reshape(len(frames), 3, 3),
+                             np.array([f[2] for f in frames]).reshape(len(frames), 3))
+        self._soles = soles
         n = plant.num_multibody_states()
         self.plant_state_input = self.DeclareVectorInputPort("plant_state", n)
         # The outputs are read every tick: one pass over the kinematics, [p (3), v (3), soles (6)].
-        size = 6 + 3 * len(self._soles)
+        size = 6 + 3 * len(soles)
         self.com_cache = self.DeclareCacheEntry(
             "com", ValueProducer(allocate=lambda: AbstractValue.Make(np.zeros(size)), calc=self._calc_com),
             prerequisites_of_calc={self.plant_state_input.ticket()})
@@ -47,24 +72,23 @@ class ComEstimator(LeafSystem):
         self.com_position_output = self.DeclareVectorOutputPort("com_position", 3, self._calc_com_position,
                                                                 prerequisites_of_calc=ticket)
         self.sole_positions_output = None
-        if self._soles:
+        if soles:
             self.sole_positions_output = self.DeclareVectorOutputPort(
                 "sole_positions", 6, self._calc_sole_positions, prerequisites_of_calc=ticket)
+        # Compile (or load from numba's cache) the kernel now rather than in the first tick.
+        com_and_frames(self._kernel_args[0], np.concatenate([plant.GetPositions(ctx), plant.GetVelocities(ctx)]),
+                       *self._kernel_args[1:])
 
     def _calc_com(self, context, value):
-        ctx = self._scratch
-        self._plant.SetPositionsAndVelocities(ctx, self.plant_state_input.Eval(context))
-        p = self._plant.CalcCenterOfMassPositionInWorld(ctx, self._instances)
-        v = self._plant.CalcCenterOfMassTranslationalVelocityInWorld(ctx, self._instances)
-        soles = [f.CalcPoseInWorld(ctx).translation() for f in self._soles]
-        value.set_value(np.concatenate([p, v, *soles]))
+        value.set_value(com_and_frames(self._kernel_args[0], self.plant_state_input.Eval(context),
+                                       *self._kernel_args[1:]))
 
     def _calc_sole_positions(self, context, output):
         output.SetFromVector(self.com_cache.Eval(context)[6:12])
 
     def _calc_com_state(self, context, output):
         c = self.com_cache.Eval(context)
-        output.SetFromVector([c[0], c[1], c[3], c[4]])
+        output.SetFromVector(c[[0, 1, 3, 4]])
 
     def _calc_com_position(self, context, output):
         output.SetFromVector(self.com_cache.Eval(context)[0:3])

@@ -1,5 +1,7 @@
 """Measured ZMP (centre of pressure) and foot contact from a MultibodyPlant's contact results."""
 
+import math
+
 import numpy as np
 from pydrake.multibody.plant import ContactResults
 from pydrake.common.value import AbstractValue
@@ -16,14 +18,30 @@ def center_of_pressure(points_W: np.ndarray, forces_W: np.ndarray, ground_z: flo
     moment: p_x = sum(x_i f_zi - (z_i - z_g) f_xi) / sum f_zi (and y alike).
     Returns (zmp (2,), total normal force N); zmp is NaN without load.
     """
-    fz = forces_W[:, 2]
-    total = float(fz.sum())
-    if total <= 0.0:
-        return np.full(2, np.nan), total
-    h = points_W[:, 2] - ground_z
-    x = float((points_W[:, 0] * fz - h * forces_W[:, 0]).sum()) / total
-    y = float((points_W[:, 1] * fz - h * forces_W[:, 1]).sum()) / total
-    return np.array([x, y]), total
+    sums = _PressureSums(ground_z)
+    for (px, py, pz), (fx, fy, fz) in zip(np.asarray(points_W, float).tolist(), np.asarray(forces_W, float).tolist()):
+        sums.add(px, py, pz, fx, fy, fz)
+    return np.array(sums.zmp()), sums.total
+
+
+class _PressureSums:
+    """The running sums of :func:`center_of_pressure` on plain floats (the 1 kHz sensor's form)."""
+
+    __slots__ = ("ground_z", "total", "mx", "my")
+
+    def __init__(self, ground_z: float = 0.0):
+        self.ground_z, self.total, self.mx, self.my = ground_z, 0.0, 0.0, 0.0
+
+    def add(self, px, py, pz, fx, fy, fz):
+        h = pz - self.ground_z
+        self.total += fz
+        self.mx += px * fz - h * fx
+        self.my += py * fz - h * fy
+
+    def zmp(self):
+        if self.total <= 0.0:
+            return (math.nan, math.nan)
+        return (self.mx / self.total, self.my / self.total)
 
 
 class ContactZmpSensor(LeafSystem):
@@ -52,6 +70,7 @@ class ContactZmpSensor(LeafSystem):
         if contact_threshold_n <= 0:
             raise SimregError(f"contact_threshold_n: must be > 0 N, got {contact_threshold_n}")
         self._feet = [set(int(b.index()) for b in left_foot_bodies), set(int(b.index()) for b in right_foot_bodies)]
+        self._foot_of = {b: k for k in (0, 1) for b in self._feet[k]}
         self._threshold = contact_threshold_n
         self.contact_results_input = self.DeclareAbstractInputPort("contact_results",
                                                                    plant.get_contact_results_output_port().Allocate())
@@ -68,38 +87,44 @@ class ContactZmpSensor(LeafSystem):
         self.foot_contact_output = self.DeclareVectorOutputPort("foot_contact", 2, self._calc_contact,
                                                                 prerequisites_of_calc=ticket)
 
-    def contact_forces(self, results: ContactResults):
-        """(points (n, 3), forces on the robot (n, 3), foot index (n,): 0 left, 1 right, -1 other)."""
-        points, forces, feet = [], [], []
-
-        def add(body_a, body_b, point, force_on_b):
-            for sign, body in ((1.0, body_b), (-1.0, body_a)):
-                foot = 0 if int(body) in self._feet[0] else 1 if int(body) in self._feet[1] else -1
-                if foot >= 0:
-                    points.append(point)
-                    forces.append(sign * np.asarray(force_on_b))
-                    feet.append(foot)
-                    return
-        for i in range(results.num_point_pair_contacts()):
-            info = results.point_pair_contact_info(i)
-            add(info.bodyA_index(), info.bodyB_index(), info.contact_point(), info.contact_force())
+    def foot_contacts(self, results: ContactResults):
+        """Each point contact on a foot: (foot (0 left, 1 right), point x, y, z (m), force on the robot x, y, z (N)),
+        world frame, as plain floats; contacts on no foot are left out."""
         if results.num_hydroelastic_contacts():
             raise SimregError("ContactZmpSensor: hydroelastic contact is not supported; "
                               "use point contact (the sole corner spheres)")
-        if not points:
+        foot_of = self._foot_of
+        for i in range(results.num_point_pair_contacts()):
+            info = results.point_pair_contact_info(i)
+            foot = foot_of.get(int(info.bodyB_index()))  # the contact force is the one on body B
+            sign = 1.0
+            if foot is None:
+                foot, sign = foot_of.get(int(info.bodyA_index())), -1.0
+                if foot is None:
+                    continue
+            px, py, pz = info.contact_point().tolist()
+            fx, fy, fz = info.contact_force().tolist()
+            if sign < 0.0:
+                fx, fy, fz = -fx, -fy, -fz
+            yield foot, px, py, pz, fx, fy, fz
+
+    def contact_forces(self, results: ContactResults):
+        """(points (n, 3), forces on the robot (n, 3), foot index (n,): 0 left, 1 right) of :meth:`foot_contacts`."""
+        rows = list(self.foot_contacts(results))
+        if not rows:
             return np.zeros((0, 3)), np.zeros((0, 3)), np.zeros(0, dtype=int)
-        return np.array(points), np.array(forces), np.array(feet)
+        a = np.array(rows)
+        return a[:, 1:4], a[:, 4:7], a[:, 0].astype(int)
 
     def _calc_measurement(self, context, value):
-        points, forces, feet = self.contact_forces(self.contact_results_input.Eval(context))
-        m = np.zeros(4)
-        if len(points):
-            m[0:2], _ = center_of_pressure(points, forces)
-            for k in (0, 1):
-                m[2 + k] = forces[feet == k, 2].sum()
-        else:
-            m[0:2] = np.nan
-        value.set_value(m)
+        # Plain floats and one pass (numpy's per-call cost exceeds the arithmetic on 4 - 8 contacts).
+        sums = _PressureSums()
+        loads = [0.0, 0.0]
+        for foot, px, py, pz, fx, fy, fz in self.foot_contacts(self.contact_results_input.Eval(context)):
+            sums.add(px, py, pz, fx, fy, fz)
+            loads[foot] += fz
+        zx, zy = sums.zmp()
+        value.set_value(np.array([zx, zy, loads[0], loads[1]]))
 
     def _calc_zmp(self, context, output):
         output.SetFromVector(self.measurement_cache.Eval(context)[0:2])

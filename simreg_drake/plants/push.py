@@ -59,11 +59,12 @@ class PushSpatialForce(PushForce):
     """:class:`PushForce` that also pushes one body of a MultibodyPlant.
 
     Besides ``external_force`` (N, world x/y), output ``spatial_forces``: a
-    one-element ``std::vector<ExternallyAppliedSpatialForce>`` for
-    ``MultibodyPlant.get_applied_spatial_force_input_port()``, the push
-    force [fx, fy, 0] (N, expressed in the world frame, no torque) applied
-    at the point ``p_BoBq_B`` (m, the body's frame B, e.g. the torso's
-    COM) of the body ``body_index``.
+    ``std::vector<ExternallyAppliedSpatialForce>`` for
+    ``MultibodyPlant.get_applied_spatial_force_input_port()``, while a push
+    is active one element: the push force [fx, fy, 0] (N, expressed in the
+    world frame, no torque) applied at the point ``p_BoBq_B`` (m, the body's
+    frame B, e.g. the torso's COM) of the body ``body_index``; empty the
+    rest of the time (no force; the 1 kHz calc then builds no Drake object).
 
     .. pydrake_system::
 
@@ -84,6 +85,9 @@ class PushSpatialForce(PushForce):
 
     def _calc_spatial_forces(self, context, output):
         fx, fy = push_force_at(self.pushes(context), context.get_time())
+        if fx == 0.0 and fy == 0.0:
+            output.set_value([])
+            return
         f = ExternallyAppliedSpatialForce()
         f.body_index = self._body_index
         f.p_BoBq_B = self._p_BoBq_B

@@ -69,12 +69,13 @@ def test_standing_update(setup):
     _, _, _, p_l, p_r = _task_jacobians(tree, model, R, p, h, o)
     task = np.concatenate([c, p_l, p_r])
     nu = model.actuated.size
-    x = np.zeros(24 + nu + 3)
+    memory = np.zeros(25)
     for tick in range(3):
-        x = feedforward_update(tuple(tree), tuple(model), x, task, q0, True, True, c[0:2].copy(), 0.0)
-        assert np.all(np.isfinite(x))
-    u = x[24:24 + nu]
+        out = feedforward_update(tuple(tree), tuple(model), memory, task, q0, True, True, c[0:2].copy(), 0.0)
+        assert np.all(np.isfinite(out))
+        memory = out[:25]
+    u = out[25:25 + nu]
     assert np.all(np.abs(u) <= model.effort_limits)
     assert np.abs(u).max() > 0.1  # the knees and hips hold the weight
-    np.testing.assert_allclose(x[24 + nu:24 + nu + 2], 0.0, atol=1e-12)
-    assert x[-1] == 3.0
+    np.testing.assert_allclose(out[25 + nu:], 0.0, atol=1e-12)
+    assert memory[24] == 3.0
