@@ -177,16 +177,15 @@ class IkObserver(LeafSystem):
         # Compile (or load from numba's cache) the tick's kernel now rather than in the first tick, for the
         # argument types of the tick: the Context's state as read-only arrays, the inputs as arrays.
         com0, left0, right0 = self.forward_kinematics(q0)
-        state = q0.copy()
+        state = np.concatenate([q0, q0])
         state.flags.writeable = False
-        ik_tick(self._tree_fields, self._tasks_fields, state, state, com0, np.concatenate([left0, right0]), True, True)
+        ik_tick(self._tree_fields, self._tasks_fields, state, com0, np.concatenate([left0, right0]), True, True)
 
         self.desired_com_input = self.DeclareVectorInputPort("desired_com", 3)
         self.foot_positions_input = self.DeclareVectorInputPort("foot_positions", 6)
         self.support_input = self.DeclareVectorInputPort("support", SUPPORT_SIZE)
-        self._q_index = self.DeclareDiscreteState(BasicVector(q0))
-        # The solution of the tick before: with q it extrapolates the warm start.
-        self._q_prev_index = self.DeclareDiscreteState(BasicVector(q0))
+        # [q, q_prev]: the solution of the last tick and the one before it (with q it extrapolates the warm start).
+        self._q_index = self.DeclareDiscreteState(BasicVector(np.concatenate([q0, q0])))
         # [unreachable now (0/1), worst residual of the episode (m), episode start (s)]
         self._status_index = self.DeclareDiscreteState(BasicVector([0.0, 0.0, 0.0]))
         self._solution_size = self._nq + 3
@@ -226,8 +225,7 @@ class IkObserver(LeafSystem):
         q = q.copy()
         q[self._quat] /= np.linalg.norm(q[self._quat])
         q[self._joint_q] = np.clip(q[self._joint_q], self._joint_lower, self._joint_upper)
-        context.get_mutable_discrete_state(self._q_index).SetFromVector(q)
-        context.get_mutable_discrete_state(self._q_prev_index).SetFromVector(q)
+        context.get_mutable_discrete_state(self._q_index).SetFromVector(np.concatenate([q, q]))
 
     def forward_kinematics(self, q) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(COM (3), left sole position (3), right sole position (3)) of q, m, world."""
@@ -260,7 +258,7 @@ class IkObserver(LeafSystem):
         left, right = self._grounded(context)
         value.set_value(ik_tick(
             self._tree_fields, self._tasks_fields, context.get_discrete_state(self._q_index).get_value(),
-            context.get_discrete_state(self._q_prev_index).get_value(), self.desired_com_input.Eval(context),
+            self.desired_com_input.Eval(context),
             self.foot_positions_input.Eval(context), left, right))
 
     def warm_start(self, context) -> np.ndarray:
@@ -269,8 +267,8 @@ class IkObserver(LeafSystem):
         Targets that move smoothly then need about one Newton step a tick
         instead of two; the solution is the same to the tolerance.
         """
-        return warm_start(self._tasks, context.get_discrete_state(self._q_index).get_value(),
-                          context.get_discrete_state(self._q_prev_index).get_value())
+        x = context.get_discrete_state(self._q_index).get_value()
+        return warm_start(self._tasks, x[:self._nq], x[self._nq:])
 
     def _solution(self, context) -> np.ndarray:
         return self._solution_cache.Eval(context)
@@ -286,12 +284,16 @@ class IkObserver(LeafSystem):
 
     def _update(self, context, discrete_state):
         sol = self._solution(context)
-        com_err, foot_err, ori_err = (float(x) for x in sol[self._nq:])
-        discrete_state.get_mutable_vector(self._q_prev_index).SetFromVector(
-            context.get_discrete_state(self._q_index).get_value())
-        discrete_state.get_mutable_vector(self._q_index).SetFromVector(sol[:self._nq])
-        status = context.get_discrete_state(self._status_index).get_value()
+        nq = self._nq
+        com_err, foot_err, ori_err = sol[nq:].tolist()
+        x = np.empty(2 * nq)
+        x[:nq] = sol[:nq]
+        x[nq:] = context.get_discrete_state(self._q_index).get_value()[:nq]
+        discrete_state.get_mutable_vector(self._q_index).SetFromVector(x)
         residual = max(com_err, foot_err, ori_err * self._ori_len)
+        status = context.get_discrete_state(self._status_index).get_value().tolist()
+        if residual <= self._unreachable and status[0] < 0.5:
+            return  # reachable, as the tick before (the status stays (0, 0, 0)): nothing more to write
         t = context.get_time()
         if residual > self._unreachable:
             if status[0] < 0.5:
@@ -306,8 +308,7 @@ class IkObserver(LeafSystem):
             else:
                 status = (1.0, max(status[1], residual), status[2])
         else:
-            if status[0] > 0.5:
-                _LOG.info("IkObserver '%s': targets reachable again at t = %.3f s after %.3f s; "
-                          "worst residual %.1f mm", self.get_name(), t, t - status[2], 1e3 * status[1])
+            _LOG.info("IkObserver '%s': targets reachable again at t = %.3f s after %.3f s; "
+                      "worst residual %.1f mm", self.get_name(), t, t - status[2], 1e3 * status[1])
             status = (0.0, 0.0, 0.0)
         discrete_state.get_mutable_vector(self._status_index).SetFromVector(status)

@@ -21,6 +21,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
+from .gait import Support
 from .linear_solve import lu_solve, lu_solve_vector
 from .kinematic_tree import (KinematicTree, _point_acceleration, accelerations, angular_momentum, body_coms, com_jacobian,
                              com_position, frame_jacobian, frame_pose, inverse_dynamics, poses, velocities)
@@ -29,6 +30,7 @@ TASK_SIZE = 9
 """Desired COM (3) and sole positions (6)."""
 MEMORY_SIZE = 25
 """The update's memory: task, task rate, L, dL/dt, ticks seen."""
+_LEFT_DOWN, _RIGHT_DOWN = Support._fields.index("left_down"), Support._fields.index("right_down")
 
 
 class FeedForwardModel(NamedTuple):
@@ -232,17 +234,23 @@ def double_support_wrench(model, J_left, J_right, soles, base_force, zmp):
 
 
 @njit(cache=True)
-def feedforward_update(tree_fields, model_fields, x, task, q, left_grounded, right_grounded, zmp, ik_error_m):
-    """[the next memory, actuation, ZMP offset] (see the module docstring) from the memory ``x``, this tick's
-    ``task`` (9, m), the IK's pose ``q``, the grounded feet, the desired ``zmp`` (2, m) and the IK's larger
-    residual ``ik_error_m``.
+def feedforward_update(tree_fields, model_fields, x, desired_com, foot_positions, q, support, zmp, ik_error):
+    """[the next memory, actuation, ZMP offset] (see the module docstring): the update of one tick.
 
-    ``tree_fields`` and ``model_fields``: the :class:`~simreg_drake.core.kinematic_tree.KinematicTree`
-    and the :class:`FeedForwardModel` as plain tuples (``tuple(tree)``): numba
-    reads a plain tuple's types in C, a NamedTuple's in Python (5 against 12 us a call).
+    From the memory ``x`` and the system's inputs as they come: ``desired_com``
+    (3, m) and ``foot_positions`` (6, m; the task), the IK's pose ``q``,
+    ``support`` (a :class:`~simreg_drake.core.gait.Support` vector: its
+    grounded flags), the desired ``zmp`` (2, m) and ``ik_error`` (the IK's
+    COM and sole residuals, m).  ``tree_fields`` and ``model_fields``: the
+    :class:`~simreg_drake.core.kinematic_tree.KinematicTree` and the
+    :class:`FeedForwardModel` as plain tuples (``tuple(tree)``): numba reads a
+    plain tuple's types in C, a NamedTuple's in Python (5 against 12 us a call).
     """
+    task = np.empty(9)
+    task[0:3] = desired_com
+    task[3:9] = foot_positions
     return _feedforward_update(KinematicTree(*tree_fields), FeedForwardModel(*model_fields), x, task, q,
-                               left_grounded, right_grounded, zmp, ik_error_m)
+                               support[_LEFT_DOWN] > 0.5, support[_RIGHT_DOWN] > 0.5, zmp, ik_error.max())
 
 
 @njit(cache=True)

@@ -282,8 +282,9 @@ def warm_start(tasks, q, q_prev):
 
 
 @njit(cache=True)
-def ik_tick(tree_fields, tasks_fields, q, q_prev, com_d, feet_d, left_grounded, right_grounded):
-    """:func:`ik_solve` from the :func:`warm_start` of the last two solutions: the IK's one call a control tick.
+def ik_tick(tree_fields, tasks_fields, q_and_prev, com_d, feet_d, left_grounded, right_grounded):
+    """:func:`ik_solve` from the :func:`warm_start` of the last two solutions ``q_and_prev`` = [q, q_prev]:
+    the IK's one call a control tick.
 
     ``tree_fields`` and ``tasks_fields``: the :class:`~simreg_drake.core.kinematic_tree.KinematicTree`
     and the :class:`IkTasks` as plain tuples (``tuple(tree)``): numba reads a
@@ -291,4 +292,6 @@ def ik_tick(tree_fields, tasks_fields, q, q_prev, com_d, feet_d, left_grounded, 
     """
     tree = KinematicTree(*tree_fields)
     tasks = IkTasks(*tasks_fields)
-    return ik_solve(tree, tasks, warm_start(tasks, q, q_prev), com_d, feet_d, left_grounded, right_grounded)
+    nq = tree.nq
+    start = warm_start(tasks, q_and_prev[:nq], q_and_prev[nq:])
+    return ik_solve(tree, tasks, start, com_d, feet_d, left_grounded, right_grounded)

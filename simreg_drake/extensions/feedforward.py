@@ -4,7 +4,7 @@ import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from ..core.feedforward_torques import MEMORY_SIZE, FeedForwardModel, feedforward_update
-from ..core.gait import SUPPORT_SIZE, Support
+from ..core.gait import SUPPORT_SIZE
 from ..errors import ConfigError
 from ..plants import mighty
 from ..plants.kinematic_model import kinematic_tree, tree_frame
@@ -110,7 +110,9 @@ class InverseDynamicsFeedForward(LeafSystem):
         # argument types of the tick: the Context's state a read-only array, the inputs arrays.
         state = np.zeros(MEMORY_SIZE)
         state.flags.writeable = False
-        feedforward_update(*self._fields, state, np.zeros(9), plant.GetPositions(ctx), True, True, np.zeros(2), 0.0)
+        support = np.zeros(SUPPORT_SIZE)
+        feedforward_update(*self._fields, state, np.zeros(3), np.zeros(6), plant.GetPositions(ctx), support,
+                           np.zeros(2), np.zeros(2))
         self.mighty_positions_input = self.DeclareVectorInputPort("mighty_positions", self._nq)
         self.desired_com_input = self.DeclareVectorInputPort("desired_com", 3)
         self.foot_positions_input = self.DeclareVectorInputPort("foot_positions", 6)
@@ -127,11 +129,10 @@ class InverseDynamicsFeedForward(LeafSystem):
         self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._update)
 
     def _update(self, context, discrete_state):
-        left, right = Support(*self.support_input.Eval(context).tolist()).grounded()
-        task = np.concatenate([self.desired_com_input.Eval(context), self.foot_positions_input.Eval(context)])
         x = feedforward_update(*self._fields, context.get_discrete_state(self._memory_index).get_value(),
-                               task, self.mighty_positions_input.Eval(context), left, right,
-                               self.desired_zmp_input.Eval(context), max(self.ik_error_input.Eval(context).tolist()))
+                               self.desired_com_input.Eval(context), self.foot_positions_input.Eval(context),
+                               self.mighty_positions_input.Eval(context), self.support_input.Eval(context),
+                               self.desired_zmp_input.Eval(context), self.ik_error_input.Eval(context))
         m, n = MEMORY_SIZE, MEMORY_SIZE + self._nu
         discrete_state.get_mutable_vector(self._memory_index).SetFromVector(x[:m])
         discrete_state.get_mutable_vector(self._actuation_index).SetFromVector(x[m:n])

@@ -173,7 +173,7 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
     forces as arrows), ``markers`` and ``push_arrow`` (the push force, an
     arrow at the pushed point).  Loggers as in the pendulum diagram
     plus the IK's, the measured ZMP, the feet's normal forces, the COM
-    position, the plant state and the net actuation (``log_<name>``).
+    position, the plant state and the net actuation (``loggers[name]``, one shared sink ``log``).
     ``controller`` ``zmp-preview`` replaces the simulated regulator's blocks
     by the time-slaved baseline of
     :func:`~simreg_drake.baseline.controller.add_zmp_preview_controller` on

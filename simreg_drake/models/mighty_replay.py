@@ -199,8 +199,8 @@ def build_mighty_replay_diagram(config: WalkConfig, meshcat: Meshcat | None = No
     (MultibodyPositionToGeometryPose) and ``scene_graph``; with a Meshcat
     also ``meshcat_visualizer`` and ``markers`` (:class:`~simreg_drake.viz.markers.WalkMarkers`,
     Fig. 12's markers), and the camera is put on the walk
-    (:func:`~simreg_drake.viz.recording.set_walk_camera`) unless ``set_camera`` is False.  Loggers
-    ``log_<name>`` for :data:`~simreg_drake.models.controller.LOGGED_PORTS` and
+    (:func:`~simreg_drake.viz.recording.set_walk_camera`) unless ``set_camera`` is False.  Logs
+    (``loggers[name]``, one shared sink ``log``) of :data:`~simreg_drake.models.controller.LOGGED_PORTS` and
     :data:`IK_LOGGED_PORTS`, every ``log_period_s`` (default the control
     period).  ``validate``: refuse a stride mighty cannot reach
     (:func:`validate_mighty_config`).

@@ -62,7 +62,8 @@ def build_walking_diagram(config: WalkConfig, meshcat=None, log_period_s: float 
     ``foot_filter``, ``swing_foot``, ``ip_observer`` and ``push_force``; each port of
     :data:`~simreg_drake.models.controller.LOGGED_PORTS` is logged every
     ``log_period_s`` (default: the control period) into ``loggers[name]``
-    (Drake ``VectorLogSink``), unless ``with_loggers`` is False (the
+    (:class:`~simreg_drake.sim.diagram.LoggedPort`, rows of one shared Drake
+    ``VectorLogSink``), unless ``with_loggers`` is False (the
     diagram pictures leave them out).  ``meshcat`` is accepted for a common
     factory signature; the pendulum diagram draws nothing.
 

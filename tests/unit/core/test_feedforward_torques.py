@@ -67,11 +67,13 @@ def test_standing_update(setup):
     R, p, h, o = kt.poses(tree, q0)
     c = kt.com_position(tree, R, p)
     _, _, _, p_l, p_r = _task_jacobians(tree, model, R, p, h, o)
-    task = np.concatenate([c, p_l, p_r])
+    feet = np.concatenate([p_l, p_r])
+    support = np.array([p_l[0], p_l[1], p_r[0], p_r[1], 1.0, 1.0])
     nu = model.actuated.size
     memory = np.zeros(25)
     for tick in range(3):
-        out = feedforward_update(tuple(tree), tuple(model), memory, task, q0, True, True, c[0:2].copy(), 0.0)
+        out = feedforward_update(tuple(tree), tuple(model), memory, c, feet, q0, support, c[0:2].copy(),
+                                 np.zeros(2))
         assert np.all(np.isfinite(out))
         memory = out[:25]
     u = out[25:25 + nu]

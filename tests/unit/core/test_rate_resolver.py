@@ -69,5 +69,6 @@ def test_tick_is_the_warm_started_solve(ik):
     expected[idx] = np.clip(expected[idx], lower, upper)
     np.testing.assert_array_equal(start, expected)
     com, feet = np.array([0.0, 0.0, 0.26]), _feet(0.01)
-    np.testing.assert_array_equal(ik_tick(tuple(ik._tree), tuple(ik._tasks), q1, q0, com, feet, True, True),
+    np.testing.assert_array_equal(ik_tick(tuple(ik._tree), tuple(ik._tasks), np.concatenate([q1, q0]), com, feet,
+                                          True, True),
                                   ik_solve(ik._tree, ik._tasks, start, com, feet, True, True))
