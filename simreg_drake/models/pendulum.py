@@ -46,8 +46,8 @@ def _add_pendulum(builder: DiagramBuilder, config: WalkConfig, plant_config: Wal
     p = config if plant_config is None else plant_config.validate()
     plant = builder.AddNamedSystem("plant", InvertedPendulumPlant(
         gravity_mps2=p.gravity_mps2, com_height_m=p.com_height_m, mass_kg=p.mass_kg,
-        initial_com_m=p.initial_com_m))
-    push = builder.AddNamedSystem("push_force", PushForce())
+        initial_com_m=p.initial_com_m, optional_external_force=False))
+    push = builder.AddNamedSystem("push_force", PushForce(period_s=config.control_period_s))
     builder.Connect(push.external_force_output, plant.external_force_input)
     return plant, push
 

@@ -49,7 +49,10 @@ class InvertedPendulumPlant(Diagram):
     rest at ``initial_com_m`` (x, y).  The ZMP input acts as the real ZMP
     (the paper's section IV assumes the desired ZMP is realised exactly).
     ``external_force`` (N, horizontal, at the COM) may be left unconnected:
-    it then reads as zero.
+    it then reads as zero.  With ``optional_external_force`` False it goes
+    straight into the C++ dynamics and must be connected (the walking
+    Diagrams, whose push system drives it: no Python pass-through to call
+    at every integration stage).
 
     .. pydrake_system::
 
@@ -61,7 +64,8 @@ class InvertedPendulumPlant(Diagram):
         - com_state
     """
 
-    def __init__(self, *, gravity_mps2: float, com_height_m: float, mass_kg: float, initial_com_m=(0.0, 0.0)):
+    def __init__(self, *, gravity_mps2: float, com_height_m: float, mass_kg: float, initial_com_m=(0.0, 0.0),
+                 optional_external_force: bool = True):
         super().__init__()
         self._omega2 = w2 = gravity_mps2 / com_height_m
         self._mass = mass_kg
@@ -78,11 +82,14 @@ class InvertedPendulumPlant(Diagram):
         self.dynamics = builder.AddNamedSystem("dynamics", LinearSystem(A, B, np.eye(4), np.zeros((4, 4))))
         self.dynamics.configure_default_state([x0, y0, 0.0, 0.0])
         inputs = builder.AddNamedSystem("inputs", Multiplexer([2, 2]))
-        force = builder.AddNamedSystem("external_force_or_zero", OptionalVectorInput(2))
-        builder.Connect(force.y_output, inputs.get_input_port(1))
         builder.Connect(inputs.get_output_port(), self.dynamics.get_input_port())
         builder.ExportInput(inputs.get_input_port(0), "zmp")
-        builder.ExportInput(force.u_input, "external_force")
+        if optional_external_force:
+            force = builder.AddNamedSystem("external_force_or_zero", OptionalVectorInput(2))
+            builder.Connect(force.y_output, inputs.get_input_port(1))
+            builder.ExportInput(force.u_input, "external_force")
+        else:
+            builder.ExportInput(inputs.get_input_port(1), "external_force")
         builder.ExportOutput(self.dynamics.get_output_port(), "com_state")
         builder.BuildInto(self)
         self.zmp_input = self.GetInputPort("zmp")

@@ -1,47 +1,26 @@
 """Drake systems that push a plant: :class:`PushForce` (the pendulum) and :class:`PushSpatialForce` (a body).
 
-Both output the sum of the pushes (:class:`~simreg_drake.core.push.Push`)
-active at the context's time; the pushes are an abstract parameter of the
-Context, so one built Diagram runs any pushes: set them per trial with
-``set_pushes(context, pushes)``.
+Both apply the sum of the pushes (:class:`~simreg_drake.core.push.Push`)
+active at the start of each control tick, held over the tick; the pushes are
+an abstract parameter of the Context, so one built Diagram runs any pushes:
+set them per trial with ``set_pushes(context, pushes)``.
 """
 
 import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.multibody.math import SpatialForce
 from pydrake.multibody.plant import ExternallyAppliedSpatialForce
-from pydrake.systems.framework import AbstractParameterIndex, LeafSystem
+from pydrake.systems.framework import AbstractParameterIndex, BasicVector, LeafSystem
 
 from ..core.push import push_force_at, validate_pushes
 
 
-class PushForce(LeafSystem):
-    """The horizontal push force at the COM (N, world x/y) as a function of time.
-
-    Output ``external_force`` = :func:`push_force_at` (pushes, t): a pure
-    function of the Context's time and of its abstract parameter, the tuple
-    of :class:`Push` (default: the ``pushes`` given to the constructor).
-    A worker changes the pushes of a trial with :meth:`set_pushes` on the
-    context; no rebuild.  Wire it to ``InvertedPendulumPlant.external_force``.
-
-    The force is discontinuous in time and declares no witness: integrate
-    with steps shorter than the pushes (``simulate_walking`` takes fixed
-    steps of the control period); an error-controlled integrator can step
-    over a push it has not seen.
-
-    .. pydrake_system::
-
-        name: PushForce
-        output_ports:
-        - external_force
-    """
+class _Pushes(LeafSystem):
+    """The pushes of a Context: an abstract parameter (default: the ``pushes`` given to the constructor)."""
 
     def __init__(self, pushes=()):
         super().__init__()
         self._pushes_index = self.DeclareAbstractParameter(AbstractValue.Make(validate_pushes(pushes)))
-        prereq = {self.time_ticket(), self.abstract_parameter_ticket(AbstractParameterIndex(self._pushes_index))}
-        self.external_force_output = self.DeclareVectorOutputPort(
-            "external_force", 2, self._calc_external_force, prerequisites_of_calc=prereq)
 
     def pushes(self, context) -> tuple:
         """The pushes of this context."""
@@ -51,20 +30,60 @@ class PushForce(LeafSystem):
         """Replaces the pushes of this context (validated)."""
         context.get_mutable_abstract_parameter(self._pushes_index).set_value(validate_pushes(pushes))
 
-    def _calc_external_force(self, context, output):
-        output.SetFromVector(push_force_at(self.pushes(context), context.get_time()))
+    def _pushes_ticket(self):
+        return self.abstract_parameter_ticket(AbstractParameterIndex(self._pushes_index))
 
 
-class PushSpatialForce(PushForce):
-    """:class:`PushForce` that also pushes one body of a MultibodyPlant.
+class PushForce(_Pushes):
+    """The horizontal push force at the COM (N, world x/y), held over each control tick.
 
-    Besides ``external_force`` (N, world x/y), output ``spatial_forces``: a
+    Discrete state, updated every ``period_s`` (at t_k = k ``period_s``):
+    :func:`push_force_at` (pushes, t_k), the force of the pushes active at the
+    start of the tick, held until the next; output ``external_force`` is that
+    state.  The pushes are the Context's abstract parameter, a tuple of
+    :class:`Push` (default: the ``pushes`` given to the constructor); a
+    worker changes the pushes of a trial with :meth:`set_pushes` on the
+    context, no rebuild.  Wire it to ``InvertedPendulumPlant.external_force``.
+
+    A push starting on a tick (the sweeps round their push times to it)
+    acts exactly over [t_s, t_s + duration): its impulse is exact whatever
+    integrator steps the plant, with no witness function.  (Up to commit
+    7dda14a the force was a function of time read at every Runge-Kutta
+    stage: the stage at the end of the tick before a push saw it already,
+    and the pendulum walk called into Python six times a tick for it.)
+
+    .. pydrake_system::
+
+        name: PushForce
+        output_ports:
+        - external_force
+    """
+
+    def __init__(self, pushes=(), period_s: float = 0.001):
+        super().__init__(pushes)
+        self._force_index = self.DeclareDiscreteState(BasicVector(np.zeros(2)))
+        self.external_force_output = self.DeclareStateOutputPort("external_force", self._force_index)
+        self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
+
+    def _update(self, context, discrete_state):
+        discrete_state.get_mutable_vector(self._force_index).SetFromVector(
+            push_force_at(self.pushes(context), context.get_time()))
+
+
+class PushSpatialForce(_Pushes):
+    """The pushes on one body of a discrete MultibodyPlant, as a function of time.
+
+    Output ``external_force`` (N, world x/y) = :func:`push_force_at` (pushes,
+    t), a pure function of the Context's time and of its pushes (an abstract
+    parameter, as :class:`PushForce`'s), and ``spatial_forces``: a
     ``std::vector<ExternallyAppliedSpatialForce>`` for
     ``MultibodyPlant.get_applied_spatial_force_input_port()``, while a push
     is active one element: the push force [fx, fy, 0] (N, expressed in the
     world frame, no torque) applied at the point ``p_BoBq_B`` (m, the body's
     frame B, e.g. the torso's COM) of the body ``body_index``; empty the
     rest of the time (no force; the 1 kHz calc then builds no Drake object).
+    The discrete plant reads it once a tick, at the tick's start: the force
+    is held over the tick as :class:`PushForce`'s.
 
     .. pydrake_system::
 
@@ -78,10 +97,15 @@ class PushSpatialForce(PushForce):
         super().__init__(pushes)
         self._body_index = body_index
         self._p_BoBq_B = np.asarray(p_BoBq_B, dtype=float).reshape(3)
-        prereq = {self.time_ticket(), self.abstract_parameter_ticket(AbstractParameterIndex(self._pushes_index))}
+        prereq = {self.time_ticket(), self._pushes_ticket()}
+        self.external_force_output = self.DeclareVectorOutputPort(
+            "external_force", 2, self._calc_external_force, prerequisites_of_calc=prereq)
         self.spatial_forces_output = self.DeclareAbstractOutputPort(
             "spatial_forces", lambda: AbstractValue.Make([ExternallyAppliedSpatialForce()]),
             self._calc_spatial_forces, prerequisites_of_calc=prereq)
+
+    def _calc_external_force(self, context, output):
+        output.SetFromVector(push_force_at(self.pushes(context), context.get_time()))
 
     def _calc_spatial_forces(self, context, output):
         fx, fy = push_force_at(self.pushes(context), context.get_time())
