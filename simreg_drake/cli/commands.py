@@ -155,19 +155,22 @@ def cmd_push_sweep(args) -> int:
     from ..viz.figures import save_frontier
     spec, cfg, controllers, out = _sweep_setup(args)
     phases = [p.strip() for p in args.phases.split(",") if p.strip()]
+    stats = {}
     with open_executor(args.jobs, args.dask) as executor:
         t0 = time.perf_counter()
         rows = push_sweep(spec.name, controllers, executor, config=cfg, directions=args.directions, phases=phases,
                           max_impulse_ns=args.max_impulse, tolerance_ns=args.tolerance, duration_s=args.duration,
-                          progress=lambda msg: print(msg, file=sys.stderr, flush=True))
+                          progress=lambda msg: print(msg, file=sys.stderr, flush=True), stats=stats)
         wall = time.perf_counter() - t0
+    trials_per_minute = 60.0 * stats["trials"] / wall if wall > 0 else None
     no_step = cfg.omega * cfg.sole_toe_m
     try:
         write_frontier_csv(rows, out / "frontier.csv")
         save_frontier(rows, out / "frontier.png", title=f"Push-recovery frontier, --model {spec.name}",
                       no_step_limit_mps=no_step)
         summary = {"model": spec.name, "controllers": controllers, "wall_time_s": wall, "jobs": args.jobs,
-                   "dask": args.dask, "tolerance_ns": args.tolerance, "max_impulse_ns": args.max_impulse,
+                   "dask": args.dask, "trials": stats["trials"], "trials_per_minute": trials_per_minute,
+                   "tolerance_ns": args.tolerance, "max_impulse_ns": args.max_impulse,
                    "no_step_limit_forward_mps": no_step, "ratios": frontier_ratios(rows)}
         write_summary_json(summary, out / "summary.json")
     except OSError as e:
@@ -175,7 +178,8 @@ def cmd_push_sweep(args) -> int:
     for r in rows:
         print(f"{r['controller']:12s} {r['direction_deg']:6.1f} deg {r['phase']:7s} {r['max_impulse_ns']:7.3f} N s "
               f"{r['max_delta_v_mps']:6.3f} m/s{'  (at the bound)' if r['at_bound'] else ''}")
-    print(f"wrote {out}/frontier.csv, {out}/frontier.png, {out}/summary.json ({wall:.1f} s)", file=sys.stderr)
+    print(f"wrote {out}/frontier.csv, {out}/frontier.png, {out}/summary.json ({wall:.1f} s, {stats['trials']} "
+          f"trials, {trials_per_minute:.1f} trials/min)", file=sys.stderr)
     return 0
 
 
@@ -191,11 +195,13 @@ def cmd_monte_carlo(args) -> int:
     specs = monte_carlo_specs(spec.name, controllers, settings, cfg, args.duration)
     with open_executor(args.jobs, args.dask) as executor:
         t0 = time.perf_counter()
-        with Progress(len(specs), "monte-carlo", "trials", integer=True) as progress:
+        with Progress(len(specs), "monte-carlo", "trials", integer=True, rate=True) as progress:
             outcomes = run_trials(executor, specs, progress=progress)
         wall = time.perf_counter() - t0
     summary = {"model": spec.name, "settings": dataclasses.asdict(settings), "jobs": args.jobs, "dask": args.dask,
-               "wall_time_s": wall, "controllers": monte_carlo_summary(specs, outcomes)}
+               "wall_time_s": wall, "trials": len(specs),
+               "trials_per_minute": 60.0 * len(specs) / wall if wall > 0 else None,
+               "controllers": monte_carlo_summary(specs, outcomes)}
     try:
         write_trials_csv(specs, outcomes, out / "trials.csv")
         write_summary_json(summary, out / "summary.json")
@@ -209,8 +215,12 @@ def cmd_monte_carlo(args) -> int:
 def cmd_bench(args) -> int:
     if not 1 <= args.repeats <= MAX_REPEATS:
         raise SimregError(f"--repeats: must be an integer from 1 to {MAX_REPEATS}, got {args.repeats}")
+    if not 0 < args.full_body_walk <= MAX_DURATION_S:
+        raise SimregError(f"--full-body-walk: must be > 0 s and at most {MAX_DURATION_S:g} s, got {args.full_body_walk:g}")
+    if args.json:
+        check_out_dir(Path(args.json).parent if str(Path(args.json).parent) else Path("."), "--json")
     from ..experiments.bench import run_bench
-    run_bench(repeats=args.repeats)
+    run_bench(repeats=args.repeats, full_body=(3.0, args.full_body_walk), json_path=args.json)
     return 0
 
 

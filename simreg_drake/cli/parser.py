@@ -123,7 +123,12 @@ def build_parser() -> Parser:
     b = sub.add_parser("bench", help="time the pendulum walk, the controller tick, their growth and the "
                                      "full-body model")
     b.add_argument("--repeats", type=_int("--repeats"), default=5, metavar="N",
-                   help=f"repetitions of each figure, 1 - {MAX_REPEATS} (default 5: about a minute)")
+                   help=f"repetitions of each figure, 1 - {MAX_REPEATS} (default 5: a few minutes)")
+    b.add_argument("--json", metavar="FILE.json", default=None,
+                   help="also write every figure, the machine and the commit to FILE.json (to compare runs)")
+    b.add_argument("--full-body-walk", type=float, default=1.6, metavar="S",
+                   help="simulated seconds of the full-body walk timed against the plant alone (default 1.6: two "
+                        "steps; 15: the 20 steps and the stop)")
     _add_sweep_parsers(sub)
     return p
 

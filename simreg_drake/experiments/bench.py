@@ -12,15 +12,23 @@ the median with its min-max spread:
 * **controller tick**: the cost of one 1 kHz tick of the controller systems
   (plant, monitor and loggers excluded): see :func:`controller_tick_cost`.
 * **full body**: the real-time factor of mighty in full dynamics standing
-  and walking, and the share of its wall time that the MultibodyPlant
-  takes (:func:`time_full_body`).
+  and walking, each run against the MultibodyPlant alone for the same
+  simulated time (:func:`time_full_body`), and the cost of the IK and the
+  feed-forward per tick (:func:`ik_feedforward_tick_cost`).
 * **scaling**: the simulator loop for 10, 20 and 40 s simulated with
   ``steps`` large enough to keep walking the whole time, and the time to
   build the Diagram.
+
+``json_path``: every figure of the table (its values, median, min and max)
+with the machine (CPUs and their model, the load average before and after,
+Python, drake, numba) and the commit of the package, so one run can be
+compared with another (:func:`bench_json`).
 """
 
-import math
+import json
+import os
 import statistics
+import subprocess
 import sys
 import time
 from dataclasses import dataclass
@@ -42,23 +50,29 @@ def _spread(values):
     return statistics.median(values), min(values), max(values)
 
 
-def time_walks(config: WalkConfig, duration_s: float, repeats: int) -> dict:
+def time_walks(config: WalkConfig, duration_s: float, repeats: int, floor_blocks: int | None = None) -> dict:
     """Wall times (s) of the Diagram's simulator loop, the whole ``run_walk`` and :func:`bare_walk`.
 
     The Diagram and the bare loop are run alternately, so a change of load on
-    the machine hits both; each repetition gives one ratio.
+    the machine hits both; each repetition gives one ratio.  With
+    ``floor_blocks``, each repetition also runs :func:`framework_floor` with
+    that many blocks right after the Diagram: ``floor`` and ``ratio_floor``
+    (Diagram / floor, per repetition).
     """
     from ..models.pendulum import run_walk
-    loop, total, bare, ratio = [], [], [], []
+    loop, total, bare, ratio, floor, ratio_floor = [], [], [], [], [], []
     for _ in range(repeats):
         t0 = time.perf_counter()
         r = run_walk(config, duration_s)
         total.append(time.perf_counter() - t0)
         loop.append(r.wall_time)
+        if floor_blocks:
+            floor.append(framework_floor(floor_blocks, duration_s, config.control_period_s))
+            ratio_floor.append(r.wall_time / floor[-1])
         b = bare_walk(config, duration_s)
         bare.append(b.wall_time)
         ratio.append(r.wall_time / b.wall_time)
-    return {"loop": loop, "total": total, "bare": bare, "ratio": ratio,
+    return {"loop": loop, "total": total, "bare": bare, "ratio": ratio, "floor": floor, "ratio_floor": ratio_floor,
             "events": (len(r.events), len(b.events)), "fell": (r.fell, b.fell)}
 
 
@@ -271,14 +285,14 @@ def plant_alone(config: WalkConfig, duration_s: float) -> float:
 
 
 def time_full_body(repeats: int, stand_s: float = 3.0, walk_s: float = 1.6) -> dict:
-    """The full-body mighty run: real-time factors standing and walking, and the plant's share.
+    """The full-body mighty run: real-time factors standing and walking, each against the plant alone.
 
     ``stand``: :func:`~simreg_drake.models.mighty_dynamic.mighty_dynamic_walk_config` with
     no steps for ``stand_s``; ``walk``: its walk for ``walk_s`` (1.6 s: the
-    first two steps).  Wall
-    times are the simulator loops (``wall_time``); the plant's share is
-    :func:`plant_alone` over the standing run's loop (the rest is the
-    controller's Python systems, the IK, the sensors and the loggers).
+    first two steps; 15 s: the 20 steps and the stop).  Wall times are the
+    simulator loops (``wall_time``); each is followed by :func:`plant_alone`
+    for the same simulated time: ``plant_share`` (the standing run's),
+    ``walk_over_plant`` (the walk's wall time over the plant alone's).
     ``floor_rtf``: the real-time factor of the plant alone plus
     :func:`framework_floor` with as many empty blocks as the full-body
     Diagram has Python LeafSystems (``floor_blocks``), the best a Diagram
@@ -292,24 +306,99 @@ def time_full_body(repeats: int, stand_s: float = 3.0, walk_s: float = 1.6) -> d
     base = mighty_dynamic_walk_config()
     stand_cfg = dataclasses.replace(base, steps=0).validate()
     out = {"stand_rtf": [], "walk_rtf": [], "plant_share": [], "plant_rtf": [], "walk_steps": [],
-           "floor_rtf": []}
+           "floor_rtf": [], "walk_over_plant": [], "walk_wall": [], "walk_plant_wall": []}
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         out["floor_blocks"] = len(python_leaf_systems(build_mighty_dynamic_diagram(base, with_loggers=False).diagram))
     for _ in range(repeats):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            stand = run_mighty_dynamic_walk(stand_cfg, stand_s)
-            walk = run_mighty_dynamic_walk(base, walk_s)
-        plant = plant_alone(base, stand_s)
+            stand = run_mighty_dynamic_walk(stand_cfg, stand_s, record=False)
+            plant = plant_alone(base, stand_s)
+            walk = run_mighty_dynamic_walk(base, walk_s, record=False)
+            walk_plant = plant_alone(base, walk_s)
         out["stand_rtf"].append(stand.sim_time / stand.wall_time)
         out["walk_rtf"].append(walk.sim_time / walk.wall_time)
+        out["walk_wall"].append(walk.wall_time)
+        out["walk_plant_wall"].append(walk_plant)
+        out["walk_over_plant"].append(walk.wall_time / walk_plant)
         out["plant_rtf"].append(stand_s / plant)
         out["plant_share"].append(plant / stand.wall_time)
         out["walk_steps"].append((walk.summary()["steps"], walk.fell))
         out["floor_rtf"].append(stand_s / (plant + framework_floor(out["floor_blocks"], stand_s,
                                                                    base.control_period_s)))
     return out
+
+
+_CALLBACK_MODULES = ("plants.com_estimator", "plants.contact_zmp", "plants.push", "blocks.ik_observer",
+                     "blocks.simulated_regulator", "blocks.zmp_saturator", "blocks.gait_transition",
+                     "blocks.foot_planner", "blocks.swing_foot", "extensions.feedforward",
+                     "extensions.foot_force_control", "extensions.stance_feedback", "extensions.bounded_swing")
+"""The modules whose LeafSystems :func:`callback_costs` times."""
+
+
+def callback_costs(walk_s: float = 2.0) -> dict:
+    """CPU time (s per control tick) of each Python system's own callbacks in the full-body walk.
+
+    Every ``_calc*`` and ``_update*`` method of the LeafSystems of
+    :data:`_CALLBACK_MODULES` is wrapped, for the duration of this call,
+    before the Diagram of :func:`~simreg_drake.models.mighty_dynamic.mighty_dynamic_walk_config`
+    is built, and timed with ``time.thread_time`` (this thread's CPU time,
+    so another job on the machine does not count) over ``walk_s`` of the
+    walk.  Each callback's time is its own: the callbacks of other systems
+    it evaluates through its inputs are subtracted; what it calls of Drake
+    (its ports' Evals, the plant's calls, the compiled kernels) is counted.
+    Returns ``{system class: s per tick}``, ``ticks``, and ``ik_feedforward``
+    (the IK's and the feed-forward's, together).  Only class and method
+    names: the same function times the code before the compiled kernels.
+    """
+    import importlib
+    import inspect
+    import warnings
+
+    from pydrake.systems.framework import LeafSystem
+
+    from ..models.mighty_dynamic import build_mighty_dynamic_diagram, mighty_dynamic_walk_config, simulate_mighty_dynamic
+    clock = time.thread_time
+    own, stack, patched = {}, [], []
+
+    def wrap(cls_name, f):
+        def timed(*args, **kwargs):
+            stack.append(0.0)
+            t0 = clock()
+            try:
+                return f(*args, **kwargs)
+            finally:
+                dt = clock() - t0
+                nested = stack.pop()
+                own[cls_name] = own.get(cls_name, 0.0) + dt - nested
+                if stack:
+                    stack[-1] += dt
+        return timed
+
+    package = __name__.rsplit(".", 2)[0]
+    for name in _CALLBACK_MODULES:
+        module = importlib.import_module(f"{package}.{name}")
+        for cls_name, cls in inspect.getmembers(module, inspect.isclass):
+            if issubclass(cls, LeafSystem) and cls.__module__ == module.__name__:
+                for attr, f in list(vars(cls).items()):
+                    if callable(f) and (attr.startswith("_calc") or attr.startswith("_update")):
+                        patched.append((cls, attr, f))
+                        setattr(cls, attr, wrap(cls_name, f))
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            walking = build_mighty_dynamic_diagram(mighty_dynamic_walk_config())
+            own.clear()
+            result = simulate_mighty_dynamic(walking, walk_s)
+    finally:
+        for cls, attr, f in patched:
+            setattr(cls, attr, f)
+    ticks = max(1.0, result.sim_time / walking.config.control_period_s)
+    costs = {k: v / ticks for k, v in sorted(own.items(), key=lambda kv: -kv[1])}
+    return {"per_tick": costs, "ticks": ticks,
+            "ik_feedforward": costs.get("IkObserver", 0.0) + costs.get("InverseDynamicsFeedForward", 0.0),
+            "python_total": sum(costs.values())}
 
 
 # ----------------------------------------------------------------------------
@@ -342,28 +431,33 @@ def _fmt(scale):
 
 
 def run_bench(repeats: int = 5, walk_duration_s: float = 10.0, scaling=(10.0, 20.0, 40.0),
-              tick_iterations: int = 200, out=None, full_body=(3.0, 1.6)) -> list:
+              tick_iterations: int = 200, out=None, full_body=(3.0, 1.6), json_path=None) -> list:
     """Measures every figure of the module docstring and prints the table to ``out`` (stdout).
 
     ``full_body``: (standing, walking) simulated seconds of the full-body
-    figures, or None to leave them out.
+    figures (15 s walking: the 20 steps and the stop), or None to leave them
+    out.  ``json_path``: also write the figures there (:func:`bench_json`).
     """
     import platform
     out = out or sys.stdout
+    started = _machine()
     cfg = WalkConfig(steps=6).validate()
     rows = []
     print(f"simreg-drake bench: pendulum walk, {repeats} repetition(s) per figure in this process; "
           f"median and min - max (Python {platform.python_version()}, drake "
           f"{_drake_version()}, {_cpus()} CPU(s))", file=out, flush=True)
-    walks = time_walks(cfg, walk_duration_s, repeats)
+    from ..models.pendulum import build_walking_diagram
+    n_blocks = len(python_leaf_systems(build_walking_diagram(cfg, with_loggers=False).diagram))
+    walks = time_walks(cfg, walk_duration_s, repeats, floor_blocks=n_blocks)
     d = f"{walk_duration_s:g} s"
     rows.append(BenchRow(f"walk {d}: Diagram, simulator loop alone", walks["loop"], "s"))
     rows.append(BenchRow(f"walk {d}: bare Python loop (the limit)", walks["bare"], "s"))
     rows.append(BenchRow("  ratio Diagram / bare loop", walks["ratio"], "x", target="<= 3"))
     rows.append(BenchRow(f"walk {d}: run_walk total (build + loop + logs)", walks["total"], "s"))
-    floor = time_floor(cfg, walk_duration_s, repeats)
-    rows.append(BenchRow(f"floor: {floor['blocks']} empty Python blocks at 1 kHz, {d}", floor["floor"], "s"))
-    rows.append(BenchRow("  ratio floor / bare loop", floor["ratio"], "x"))
+    rows.append(BenchRow(f"floor: {n_blocks} empty Python blocks at 1 kHz, {d}", walks["floor"], "s"))
+    rows.append(BenchRow("  ratio Diagram / floor (each after the other)", walks["ratio_floor"], "x",
+                         target="<= 1.5"))
+    rows.append(BenchRow("  ratio floor / bare loop", [f / b for f, b in zip(walks["floor"], walks["bare"])], "x"))
     tick = controller_tick_cost(cfg, iterations=tick_iterations) if tick_iterations else None
     if tick:
         rows.append(BenchRow("controller tick, all states", tick["per_stop"], "us", 1e6, "<= 150 us"))
@@ -388,12 +482,23 @@ def run_bench(repeats: int = 5, walk_duration_s: float = 10.0, scaling=(10.0, 20
                              body["stand_rtf"], "x", target=">= 1"))
         rows.append(BenchRow(f"  walking, first {full_body[1]:g} s, real-time factor", body["walk_rtf"], "x",
                              target=">= 1"))
+        rows.append(BenchRow(f"  walking {full_body[1]:g} s, wall time", body["walk_wall"], "s"))
+        rows.append(BenchRow(f"  the plant alone {full_body[1]:g} s, wall time", body["walk_plant_wall"], "s"))
+        rows.append(BenchRow("  ratio walking / plant alone (each after the other)", body["walk_over_plant"], "x",
+                             target="<= 2.5"))
         rows.append(BenchRow("  MultibodyPlant alone standing, real-time factor", body["plant_rtf"], "x"))
         rows.append(BenchRow("  plant share of the standing run's wall time", body["plant_share"], "%", 100.0))
         rows.append(BenchRow("  the rest (Python systems, IK, sensors, loggers)",
                              [1.0 - v for v in body["plant_share"]], "%", 100.0))
         rows.append(BenchRow(f"  floor: plant alone + {body['floor_blocks']} empty Python blocks, real-time factor",
                              body["floor_rtf"], "x"))
+        costs = [callback_costs(min(2.0, full_body[1])) for _ in range(repeats)]
+        rows.append(BenchRow("  IK + feed-forward per tick (their callbacks' CPU time)",
+                             [c["ik_feedforward"] for c in costs], "us", 1e6, "<= 300 us"))
+        rows.append(BenchRow("  every Python system's callbacks per tick (CPU time)",
+                             [c["python_total"] for c in costs], "us", 1e6))
+        for name in costs[0]["per_tick"]:
+            rows.append(BenchRow(f"    {name}", [c["per_tick"].get(name, 0.0) for c in costs], "us", 1e6))
 
     table = [["figure", "median", "min - max", "unit", "target"]] + [r.cells() for r in rows]
     widths = [max(len(row[i]) for row in table) for i in range(5)]
@@ -404,12 +509,12 @@ def run_bench(repeats: int = 5, walk_duration_s: float = 10.0, scaling=(10.0, 20
             print("  ".join("-" * w for w in widths), file=out)
     ev_d, ev_b = walks["events"]
     print(f"\nwalk: default config with steps 6; the Diagram is timed on Simulator.AdvanceTo alone (fixed-step "
-          f"RK3, fall monitor, 9 loggers); the bare loop (simreg_drake.experiments.bare_loop.bare_walk) runs the same control "
-          f"law at the same 1 kHz tick in plain Python floats, integrating the pendulum and the foot filters "
+          f"RK3, fall monitor, loggers); the bare loop (simreg_drake.experiments.bare_loop.bare_walk) runs the same "
+          f"control law at the same 1 kHz tick in plain Python floats, integrating the pendulum and the foot filters "
           f"exactly; both logged the same signals and found {ev_d} / {ev_b} lift-offs and touchdowns.", file=out)
-    print(f"floor: simreg_drake.experiments.bench.framework_floor, {floor['blocks']} Python LeafSystems (as many as the walking "
-          f"Diagram has) that only read their input in a 1 kHz update: what one Python LeafSystem per block "
-          f"costs before any arithmetic; the Diagram's ratio cannot go below the floor's.", file=out)
+    print(f"floor: simreg_drake.experiments.bench.framework_floor, {n_blocks} Python LeafSystems (as many as the "
+          f"walking Diagram has) that only read their input in a 1 kHz update, run after each walk: what one Python "
+          f"LeafSystem per block costs before any arithmetic (no continuous state, no logger, no monitor).", file=out)
     if tick:
         print("controller tick: at each of the stops of the walk, caches invalidated, then "
               "EvalUniquePeriodicDiscreteUpdate of the regulator, the gait transition and the target hold "
@@ -419,10 +524,73 @@ def run_bench(repeats: int = 5, walk_duration_s: float = 10.0, scaling=(10.0, 20
         st = ", ".join(f"{d:g} s: {s[0]} steps{' FELL' if s[1] else ''}" for d, s in scale["steps"].items())
         print(f"scaling: steps = 1e6 so the robot walks the whole run ({st}).", file=out)
     if body:
-        print("full body: simreg_drake.experiments.bench.time_full_body; the plant alone is the same MultibodyPlant (1 ms, "
-              "SAP, 8 contact spheres, PD servos) standing with fixed desired joint states "
-              "(simreg_drake.experiments.bench.plant_alone).", file=out)
+        st = ", ".join(f"{n} steps{' FELL' if f else ''}" for n, f in body["walk_steps"])
+        print("full body: simreg_drake.experiments.bench.time_full_body; the plant alone is the same MultibodyPlant "
+              "(1 ms, SAP, 8 contact spheres, PD servos) standing with fixed desired joint states "
+              f"(simreg_drake.experiments.bench.plant_alone), run after each walk for the same time; walks: {st}; "
+              "callbacks: simreg_drake.experiments.bench.callback_costs (each system's own, thread CPU time).",
+              file=out)
+    if json_path is not None:
+        doc = bench_json(rows, repeats, started, _machine())
+        with open(json_path, "w") as f:
+            json.dump(doc, f, indent=2)
+        print(f"wrote {json_path}", file=out)
     return rows
+
+
+def bench_json(rows, repeats: int, machine_before: dict, machine_after: dict) -> dict:
+    """The document ``bench --json`` writes: the commit, the machine, and every figure's values.
+
+    Each figure: its name, its unit and target as printed, its values (one
+    per repetition or state, in that unit), their median, min and max.
+    """
+    figures = []
+    for r in rows:
+        vals = [v * r.scale for v in r.values]
+        med, lo, hi = _spread(vals)
+        figures.append({"figure": r.figure.strip(), "unit": r.unit, "target": r.target, "values": vals,
+                        "median": med, "min": lo, "max": hi})
+    machine = {k: v for k, v in machine_before.items() if k not in ("loadavg", "time")}
+    machine["loadavg_before"] = machine_before["loadavg"]
+    machine["loadavg_after"] = machine_after["loadavg"]
+    return {"date": machine_before["time"], "commit": _commit(), "repeats": repeats, "machine": machine,
+            "figures": figures}
+
+
+def _machine() -> dict:
+    import platform
+    model = ""
+    try:
+        with open("/proc/cpuinfo") as f:
+            model = next((ln.split(":", 1)[1].strip() for ln in f if ln.startswith("model name")), "")
+    except OSError:
+        pass
+    try:
+        load = list(os.getloadavg())
+    except OSError:
+        load = []
+    try:
+        from importlib.metadata import version
+        numba_version = version("numba")
+    except Exception:  # noqa: BLE001 -- reported as unknown
+        numba_version = "?"
+    return {"time": time.strftime("%Y-%m-%dT%H:%M:%S%z"), "cpus": _cpus(), "cpu_model": model,
+            "platform": platform.platform(), "python": platform.python_version(), "drake": _drake_version(),
+            "numba": numba_version, "loadavg": load}
+
+
+def _commit() -> dict:
+    """The git commit of the package's checkout (``revision``, ``dirty``), or empty strings outside one."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    try:
+        rev = subprocess.run(["git", "-C", here, "rev-parse", "HEAD"], capture_output=True, text=True, timeout=10)
+        status = subprocess.run(["git", "-C", here, "status", "--porcelain", "--untracked-files=no"],
+                                capture_output=True, text=True, timeout=10)
+    except (OSError, subprocess.SubprocessError):
+        return {"revision": "", "dirty": None}
+    if rev.returncode != 0:
+        return {"revision": "", "dirty": None}
+    return {"revision": rev.stdout.strip(), "dirty": bool(status.stdout.strip())}
 
 
 def _cpus():

@@ -12,7 +12,7 @@ from ..core.push import Push
 from ..errors import ConfigError
 from ..sim.outputs import atomic_write
 from .push_sweep import PUSH_DURATION_S
-from .trials import TrialSpec, check_controller, nominal_result, sweep_spec
+from .trials import TrialSpec, check_controller, nominal_events, nominal_result, sweep_spec
 
 
 @dataclass(frozen=True)
@@ -53,7 +53,9 @@ def monte_carlo_specs(model: str, controllers, settings: MonteCarloSettings, con
     config = (config or spec.trial_preset()).validate()
     controllers = [spec.check_controller(check_controller(c)) for c in controllers]
     duration = spec.trial_duration_s if duration_s is None else duration_s
-    ev = nominal_result(model, config, duration).events
+    nominal = nominal_result(model, config, duration)
+    ev = nominal.events
+    events = nominal_events(nominal)
     t0 = next(e["t"] for e in ev if e["event"] == "liftoff")
     t1 = [e["t"] for e in ev if e["event"] == "touchdown"][-1]
     rng = np.random.default_rng(settings.seed)
@@ -67,7 +69,8 @@ def monte_carlo_specs(model: str, controllers, settings: MonteCarloSettings, con
     for i in range(n):
         push = Push.from_impulse(float(t_push[i]), float(impulse[i]), float(direction[i]), PUSH_DURATION_S)
         for c in controllers:
-            specs.append(TrialSpec(model, c, config, (push,), float(mass[i]), float(height[i]), duration, (i,)))
+            specs.append(TrialSpec(model, c, config, (push,), float(mass[i]), float(height[i]), duration, (i,),
+                                   nominal_events=events))
     return specs
 
 

@@ -3,6 +3,7 @@
 import csv
 import math
 import time
+from concurrent.futures import FIRST_COMPLETED, wait
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -10,8 +11,7 @@ from ..config import WalkConfig
 from ..core.push import Push
 from ..errors import ConfigError, SimregError
 from ..sim.outputs import atomic_write
-from .executors import run_trials
-from .trials import TrialSpec, check_controller, nominal_result, sweep_spec
+from .trials import TrialSpec, check_controller, classify, nominal_events, nominal_result, run_trial, sweep_spec
 
 PUSH_DURATION_S = 0.1
 """Duration of the sweeps' pushes (s): force = impulse / this."""
@@ -62,7 +62,7 @@ class FrontierCell:
 def push_sweep(model: str, controllers, executor, *, config: WalkConfig | None = None, directions: int | None = None,
                phases=PHASES, max_impulse_ns: float = DEFAULT_MAX_IMPULSE_NS,
                tolerance_ns: float = DEFAULT_TOLERANCE_NS, duration_s: float | None = None,
-               progress=print) -> list[dict]:
+               progress=print, stats: dict | None = None) -> list[dict]:
     """The push-recovery frontier: per controller, direction and phase, the largest impulse survived.
 
     Bisection on the impulse (N s) of a :data:`PUSH_DURATION_S` push, in
@@ -70,8 +70,15 @@ def push_sweep(model: str, controllers, executor, *, config: WalkConfig | None =
     ``tolerance_ns``; the reported impulse is the bracket's survived end
     (a lower bound within ``tolerance_ns`` of the threshold, assuming
     survival is monotone in the impulse).  A cell that survives
-    ``max_impulse_ns`` is reported there with ``at_bound``.  All cells
-    advance together, each round's trials in parallel on ``executor``.
+    ``max_impulse_ns`` is reported there with ``at_bound``.  The cells are
+    independent: each cell's next trial is submitted to ``executor`` as
+    soon as its last one is done, so a worker starts a trial as soon as it
+    is free (no round waits for its slowest trial); each cell's sequence of
+    impulses, hence the frontier, is the same whatever the order in which
+    trials finish.  The undisturbed simreg walk is the nominal run itself
+    (not run again); every trial carries its events (the baseline's
+    schedule).  ``progress(message)`` about every 10 s; ``stats`` (a dict,
+    optional) receives ``trials``, ``wall_time_s`` and ``trials_per_minute``.
     Returns rows ``controller, direction_deg, phase, t_s, max_impulse_ns,
     max_delta_v_mps, at_bound, trials``.
     """
@@ -89,43 +96,71 @@ def push_sweep(model: str, controllers, executor, *, config: WalkConfig | None =
             raise ConfigError(f"--phases: each must be one of {PHASES}, got {p!r}")
     duration = spec.trial_duration_s if duration_s is None else duration_s
     nominal = nominal_result(model, config, duration)
+    events = nominal_events(nominal)
     times = push_phase_times(nominal.events, config)
     mass = spec.pushed_mass_kg(config)
 
-    def trial(cell, impulse):
-        push = Push.from_impulse(cell.t_s, impulse, cell.direction_deg, PUSH_DURATION_S)
-        return TrialSpec(model, cell.controller, config, (push,), duration_s=duration)
+    def trial(controller, pushes):
+        return TrialSpec(model, controller, config, pushes, duration_s=duration, nominal_events=events).validate()
 
-    # Round 0: the undisturbed walk of each controller must itself survive.
-    base = run_trials(executor, [TrialSpec(model, c, config, (), duration_s=duration) for c in controllers])
-    for c, o in zip(controllers, base):
-        if not o.survived:
-            raise SimregError(f"push sweep: the undisturbed {c} walk does not survive ({o}); no frontier")
+    # The undisturbed walk of each controller must itself survive (simreg's is the nominal run).
+    if "simreg" in controllers:
+        base = classify(nominal, duration)
+        if not base.survived:
+            raise SimregError(f"push sweep: the undisturbed simreg walk does not survive ({base}); no frontier")
     cells = [FrontierCell(c, 360.0 * k / n_dir, p, times[p], 0.0, max_impulse_ns)
              for c in controllers for k in range(n_dir) for p in phases]
-    # Round 1: the upper bound.
-    outs = run_trials(executor, [trial(cell, cell.hi) for cell in cells])
-    for cell, o in zip(cells, outs):
-        cell.trials += 1
-        if o.survived:
-            cell.lo, cell.at_bound = cell.hi, True
     rounds = max(0, math.ceil(math.log2(max_impulse_ns / tolerance_ns)))
-    start = time.perf_counter()
-    for r in range(rounds):
-        open_cells = [c for c in cells if c.hi - c.lo > tolerance_ns]
-        if not open_cells:
-            break
-        mids = [0.5 * (c.lo + c.hi) for c in open_cells]
-        outs = run_trials(executor, [trial(c, m) for c, m in zip(open_cells, mids)])
-        for c, m, o in zip(open_cells, mids, outs):
-            c.trials += 1
-            if o.survived:
-                c.lo = m
-            else:
-                c.hi = m
-        if progress is not None:
-            progress(f"push-sweep: bisection round {r + 1}/{rounds}, {len(open_cells)} trials, "
-                     f"{time.perf_counter() - start:.1f} s")
+    pending = {}
+
+    def submit(key, impulse):
+        cell = key if isinstance(key, FrontierCell) else None
+        pushes = () if cell is None else (Push.from_impulse(cell.t_s, impulse, cell.direction_deg, PUSH_DURATION_S),)
+        controller = key if cell is None else cell.controller
+        pending[executor.submit(run_trial, trial(controller, pushes))] = (key, impulse)
+
+    for c in controllers:
+        if c != "simreg":
+            submit(c, 0.0)
+    for cell in cells:
+        submit(cell, cell.hi)  # the upper bound first
+    start = last = time.perf_counter()
+    done = 0
+    try:
+        while pending:
+            finished, _ = wait(list(pending), return_when=FIRST_COMPLETED)
+            for f in finished:
+                key, impulse = pending.pop(f)
+                outcome = f.result()
+                done += 1
+                if not isinstance(key, FrontierCell):
+                    if not outcome.survived:
+                        raise SimregError(f"push sweep: the undisturbed {key} walk does not survive ({outcome}); "
+                                          "no frontier")
+                    continue
+                cell = key
+                cell.trials += 1
+                if cell.trials == 1:
+                    if outcome.survived:
+                        cell.lo, cell.at_bound = cell.hi, True
+                elif outcome.survived:
+                    cell.lo = impulse
+                else:
+                    cell.hi = impulse
+                if cell.hi - cell.lo > tolerance_ns and cell.trials <= rounds:
+                    submit(cell, 0.5 * (cell.lo + cell.hi))
+            now = time.perf_counter()
+            if progress is not None and (now - last >= 10.0 or not pending):
+                last = now
+                open_cells = sum(1 for c in cells if c.hi - c.lo > tolerance_ns and c.trials <= rounds)
+                progress(f"push-sweep: {done} trials, {open_cells} of {len(cells)} cells open, "
+                         f"{now - start:.1f} s, {60.0 * done / max(now - start, 1e-9):.1f} trials/min")
+    finally:
+        for f in pending:
+            f.cancel()
+    wall = time.perf_counter() - start
+    if stats is not None:
+        stats.update(trials=done, wall_time_s=wall, trials_per_minute=60.0 * done / wall if wall > 0 else math.nan)
     return [{"controller": c.controller, "direction_deg": c.direction_deg, "phase": c.phase, "t_s": c.t_s,
              "max_impulse_ns": c.lo, "max_delta_v_mps": c.lo / mass, "at_bound": c.at_bound, "trials": c.trials}
             for c in cells]

@@ -56,7 +56,9 @@ class TrialSpec:
     ``mass_scale`` and ``com_height_scale`` multiply the *plant's* mass and
     COM height (the controller keeps ``config``).  ``duration_s`` None: the
     model's ``trial_duration_s``.  ``tag``: free bookkeeping (returned in
-    the outcome).
+    the outcome).  ``nominal_events``: the events of the undisturbed simreg
+    walk of this model, config and duration (:func:`nominal_events`), the
+    baseline's schedule: given, a worker need not run that walk itself.
     """
 
     model: str
@@ -67,6 +69,7 @@ class TrialSpec:
     com_height_scale: float = 1.0
     duration_s: float | None = None
     tag: tuple = ()
+    nominal_events: tuple = ()
 
     def validate(self) -> "TrialSpec":
         spec = sweep_spec(self.model)
@@ -153,6 +156,16 @@ def nominal_result(model: str, config: WalkConfig, duration_s: float) -> WalkRes
     return cache[key]
 
 
+def nominal_events(result: WalkResult) -> tuple:
+    """A run's lift-off and touchdown events as (t, event, foot, x, y) tuples: what a :class:`TrialSpec` carries."""
+    return tuple((e["t"], e["event"], e["foot"], e["x"], e["y"]) for e in result.events
+                 if e["event"] in ("liftoff", "touchdown"))
+
+
+def _events_of(rows) -> list[dict]:
+    return [{"t": t, "event": event, "foot": foot, "x": x, "y": y} for t, event, foot, x, y in rows]
+
+
 def trial_diagram(spec: TrialSpec):
     """The built diagram of a trial's (model, controller, config, model errors), cached per worker."""
     duration = spec.run_duration_s()
@@ -163,8 +176,9 @@ def trial_diagram(spec: TrialSpec):
         schedule = None
         if spec.controller == "zmp-preview":
             from ..baseline.schedule import FootstepSchedule
-            schedule = FootstepSchedule.from_events(nominal_result(spec.model, spec.config, duration).events,
-                                                    spec.config.initial_feet, spec.config.first_swing_foot)
+            events = (_events_of(spec.nominal_events) if spec.nominal_events
+                      else nominal_result(spec.model, spec.config, duration).events)
+            schedule = FootstepSchedule.from_events(events, spec.config.initial_feet, spec.config.first_swing_foot)
         if len(cache) >= 64:  # model errors make every key new: keep the memory bounded
             cache.clear()
         cache[key] = model.build(spec.config, controller=spec.controller, schedule=schedule, horizon_s=duration,

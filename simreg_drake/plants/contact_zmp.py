@@ -4,8 +4,8 @@ import math
 
 import numpy as np
 from pydrake.multibody.plant import ContactResults
-from pydrake.common.value import AbstractValue
-from pydrake.systems.framework import LeafSystem, ValueProducer
+from pydrake.systems.framework import Diagram, DiagramBuilder, LeafSystem
+from pydrake.systems.primitives import Demultiplexer
 
 from ..errors import SimregError
 
@@ -44,25 +44,19 @@ class _PressureSums:
         return (self.mx / self.total, self.my / self.total)
 
 
-class ContactZmpSensor(LeafSystem):
-    """Measured ZMP (m, world x/y) and per-foot normal forces (N) from contact results.
+class ContactMeasurement(LeafSystem):
+    """[ZMP x, y (m), left, right normal force (N), left, right on the ground (1/0)] from contact results.
 
-    Reads the plant's ``contact_results`` (point contact) and sums, per
-    foot, the contact forces on the bodies of that foot; the ZMP is their
-    centre of pressure on the ground plane (:func:`center_of_pressure`).  A
-    foot counts as on the ground when its normal force exceeds
-    ``contact_threshold_n``.  With no load (both feet in the air) the
-    measured ZMP is NaN; consumers check ``foot_contact``.
+    One pass over the plant's point contacts a tick (:meth:`foot_contacts`);
+    the part of :class:`ContactZmpSensor` in Python (see it for the method).
 
     .. pydrake_system::
 
-        name: ContactZmpSensor
+        name: ContactMeasurement
         input_ports:
         - contact_results
         output_ports:
-        - measured_zmp
-        - foot_normal_forces
-        - foot_contact
+        - measurement
     """
 
     def __init__(self, plant, left_foot_bodies, right_foot_bodies, contact_threshold_n: float = 2.0):
@@ -74,18 +68,8 @@ class ContactZmpSensor(LeafSystem):
         self._threshold = contact_threshold_n
         self.contact_results_input = self.DeclareAbstractInputPort("contact_results",
                                                                    plant.get_contact_results_output_port().Allocate())
-        # The three outputs share one pass over the contact results per tick:
-        # [zmp x, zmp y, left normal force, right normal force].
-        self.measurement_cache = self.DeclareCacheEntry(
-            "measurement", ValueProducer(allocate=lambda: AbstractValue.Make(np.zeros(4)), calc=self._calc_measurement),
-            prerequisites_of_calc={self.contact_results_input.ticket()})
-        ticket = {self.measurement_cache.ticket()}
-        self.measured_zmp_output = self.DeclareVectorOutputPort("measured_zmp", 2, self._calc_zmp,
-                                                                prerequisites_of_calc=ticket)
-        self.foot_normal_forces_output = self.DeclareVectorOutputPort("foot_normal_forces", 2, self._calc_forces,
-                                                                      prerequisites_of_calc=ticket)
-        self.foot_contact_output = self.DeclareVectorOutputPort("foot_contact", 2, self._calc_contact,
-                                                                prerequisites_of_calc=ticket)
+        self.measurement_output = self.DeclareVectorOutputPort(
+            "measurement", 6, self._calc, prerequisites_of_calc={self.contact_results_input.ticket()})
 
     def foot_contacts(self, results: ContactResults):
         """Each point contact on a foot: (foot (0 left, 1 right), point x, y, z (m), force on the robot x, y, z (N)),
@@ -108,15 +92,7 @@ class ContactZmpSensor(LeafSystem):
                 fx, fy, fz = -fx, -fy, -fz
             yield foot, px, py, pz, fx, fy, fz
 
-    def contact_forces(self, results: ContactResults):
-        """(points (n, 3), forces on the robot (n, 3), foot index (n,): 0 left, 1 right) of :meth:`foot_contacts`."""
-        rows = list(self.foot_contacts(results))
-        if not rows:
-            return np.zeros((0, 3)), np.zeros((0, 3)), np.zeros(0, dtype=int)
-        a = np.array(rows)
-        return a[:, 1:4], a[:, 4:7], a[:, 0].astype(int)
-
-    def _calc_measurement(self, context, value):
+    def _calc(self, context, output):
         # Plain floats and one pass (numpy's per-call cost exceeds the arithmetic on 4 - 8 contacts).
         sums = _PressureSums()
         loads = [0.0, 0.0]
@@ -124,14 +100,57 @@ class ContactZmpSensor(LeafSystem):
             sums.add(px, py, pz, fx, fy, fz)
             loads[foot] += fz
         zx, zy = sums.zmp()
-        value.set_value(np.array([zx, zy, loads[0], loads[1]]))
+        t = self._threshold
+        output.SetFromVector([zx, zy, loads[0], loads[1], 1.0 if loads[0] > t else 0.0, 1.0 if loads[1] > t else 0.0])
 
-    def _calc_zmp(self, context, output):
-        output.SetFromVector(self.measurement_cache.Eval(context)[0:2])
 
-    def _calc_forces(self, context, output):
-        output.SetFromVector(self.measurement_cache.Eval(context)[2:4])
+class ContactZmpSensor(Diagram):
+    """Measured ZMP (m, world x/y) and per-foot normal forces (N) from contact results.
 
-    def _calc_contact(self, context, output):
-        m = self.measurement_cache.Eval(context)
-        output.SetFromVector([1.0 if m[2] > self._threshold else 0.0, 1.0 if m[3] > self._threshold else 0.0])
+    Reads the plant's ``contact_results`` (point contact) and sums, per
+    foot, the contact forces on the bodies of that foot; the ZMP is their
+    centre of pressure on the ground plane (:func:`center_of_pressure`).  A
+    foot counts as on the ground when its normal force exceeds
+    ``contact_threshold_n``.  With no load (both feet in the air) the
+    measured ZMP is NaN; consumers check ``foot_contact``.  One Python
+    system (:class:`ContactMeasurement`, one pass a tick) and a C++
+    ``Demultiplexer`` for the three outputs.
+
+    .. pydrake_system::
+
+        name: ContactZmpSensor
+        input_ports:
+        - contact_results
+        output_ports:
+        - measured_zmp
+        - foot_normal_forces
+        - foot_contact
+    """
+
+    def __init__(self, plant, left_foot_bodies, right_foot_bodies, contact_threshold_n: float = 2.0):
+        super().__init__()
+        builder = DiagramBuilder()
+        self.measurement = builder.AddNamedSystem("measurement", ContactMeasurement(
+            plant, left_foot_bodies, right_foot_bodies, contact_threshold_n))
+        split = builder.AddNamedSystem("split", Demultiplexer([2, 2, 2]))
+        builder.Connect(self.measurement.measurement_output, split.get_input_port())
+        builder.ExportInput(self.measurement.contact_results_input, "contact_results")
+        for i, name in enumerate(("measured_zmp", "foot_normal_forces", "foot_contact")):
+            builder.ExportOutput(split.get_output_port(i), name)
+        builder.BuildInto(self)
+        self.contact_results_input = self.GetInputPort("contact_results")
+        self.measured_zmp_output = self.GetOutputPort("measured_zmp")
+        self.foot_normal_forces_output = self.GetOutputPort("foot_normal_forces")
+        self.foot_contact_output = self.GetOutputPort("foot_contact")
+
+    def foot_contacts(self, results: ContactResults):
+        """:meth:`ContactMeasurement.foot_contacts`."""
+        return self.measurement.foot_contacts(results)
+
+    def contact_forces(self, results: ContactResults):
+        """(points (n, 3), forces on the robot (n, 3), foot index (n,): 0 left, 1 right) of :meth:`foot_contacts`."""
+        rows = list(self.foot_contacts(results))
+        if not rows:
+            return np.zeros((0, 3)), np.zeros((0, 3)), np.zeros(0, dtype=int)
+        a = np.array(rows)
+        return a[:, 1:4], a[:, 4:7], a[:, 0].astype(int)

@@ -11,14 +11,16 @@ class Progress:
     plain line ``label: done/total unit (p %), wall s`` at the start, at
     most every ``every_s`` seconds of wall time, and at the end.  Call it
     with the absolute progress; :meth:`close` at the end (or use ``with``).
+    ``rate``: the plain lines add the rate, ``unit`` per minute of wall.
     """
 
     def __init__(self, total: float, label: str, unit: str = "s", *, stream=None, every_s: float = 10.0,
-                 integer: bool = False):
+                 integer: bool = False, rate: bool = False):
         self.total, self.label, self.unit = float(total), label, unit
         self._stream = stream if stream is not None else sys.stderr
         self._every = every_s
         self._integer = integer
+        self._rate = rate
         self._start = time.perf_counter()
         self._last = -float("inf")
         self._done = 0.0
@@ -37,8 +39,10 @@ class Progress:
 
     def _line(self):
         frac = self._done / self.total if self.total > 0 else 1.0
+        wall = time.perf_counter() - self._start
+        rate = f", {60.0 * self._done / wall:.1f} {self.unit}/min" if self._rate and wall > 0 else ""
         print(f"{self.label}: {self._fmt(self._done)}/{self._fmt(self.total)} {self.unit} ({100 * frac:.0f} %), "
-              f"{time.perf_counter() - self._start:.1f} s of wall", file=self._stream, flush=True)
+              f"{wall:.1f} s of wall{rate}", file=self._stream, flush=True)
         self._last = time.perf_counter()
 
     def __call__(self, done: float, *_):
