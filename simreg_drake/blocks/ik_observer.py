@@ -63,6 +63,8 @@ class IkObserver(LeafSystem):
     * ``com_error`` (1, m): |desired COM - COM(q)| of that q.
     * ``foot_error`` (1, m): the larger |desired - actual| of the two sole
       positions of that q.
+    * ``residuals`` (2, m): [``com_error``, ``foot_error``] in one port (one
+      call into Python where a Diagram reads both).
 
     **Algorithm.**  The discrete state q is the IK solution of the last
     control tick; a periodic discrete update every ``period_s``
@@ -117,6 +119,7 @@ class IkObserver(LeafSystem):
         - mighty_positions
         - com_error
         - foot_error
+        - residuals
     """
 
     def __init__(self, plant: MultibodyPlant, *, com_height_m: float, foot_y_m: float, period_s: float = 0.001,
@@ -201,6 +204,8 @@ class IkObserver(LeafSystem):
             "com_error", 1, self._calc_com_error, prerequisites_of_calc=deps)
         self.foot_error_output = self.DeclareVectorOutputPort(
             "foot_error", 1, self._calc_foot_error, prerequisites_of_calc=deps)
+        self.residuals_output = self.DeclareVectorOutputPort(
+            "residuals", 2, self._calc_residuals, prerequisites_of_calc=deps)
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
 
     # ----------------------------------------------------------------- public
@@ -281,6 +286,9 @@ class IkObserver(LeafSystem):
 
     def _calc_foot_error(self, context, output):
         output.SetAtIndex(0, self._solution(context)[self._nq + 1])
+
+    def _calc_residuals(self, context, output):
+        output.SetFromVector(self._solution(context)[self._nq:self._nq + 2])
 
     def _update(self, context, discrete_state):
         sol = self._solution(context)

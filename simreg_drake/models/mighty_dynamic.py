@@ -48,7 +48,7 @@ from pydrake.geometry import Meshcat, MeshcatVisualizer, Role
 from pydrake.multibody.meshcat import ContactVisualizer, ContactVisualizerParams
 from pydrake.multibody.tree import JointActuatorIndex
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import MatrixGain, Multiplexer, StateInterpolatorWithDiscreteDerivative
+from pydrake.systems.primitives import MatrixGain, StateInterpolatorWithDiscreteDerivative
 
 from ..baseline.controller import ZMP_PREVIEW_LOGGED_PORTS, add_zmp_preview_controller
 from ..config import WalkConfig
@@ -255,10 +255,7 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
         builder.Connect(feet_port, feedforward.foot_positions_input)
         builder.Connect(roles["support"], feedforward.support_input)
         builder.Connect(systems["zmp_saturator"].desired_zmp_output, feedforward.desired_zmp_input)
-        ik_error = builder.AddNamedSystem("ik_error", Multiplexer([1, 1]))
-        builder.Connect(ik.com_error_output, ik_error.get_input_port(0))
-        builder.Connect(ik.foot_error_output, ik_error.get_input_port(1))
-        builder.Connect(ik_error.get_output_port(), feedforward.ik_error_input)
+        builder.Connect(ik.residuals_output, feedforward.ik_error_input)
         builder.Connect(feedforward.actuation_output, plant.get_actuation_input_port(instance))
 
     # The IK's plant holds only mighty, as this plant does: same q layout.
@@ -363,8 +360,8 @@ def simulate_mighty_dynamic(walking: FullBodyDiagram, duration_s: float, progres
     return FullBodyResult.extending(
         base, measured_zmp=data["measured_zmp"], com_position=data["com_position"],
         torso_z=data["plant_state"][:, z_index], torque_fraction=data["net_actuation"] / limits,
-        desired_com=data["desired_com_state"][:, 0:2], ik_com_error=data["com_error"][:, 0],
-        ik_foot_error=data["foot_error"][:, 0], landing_errors_m=_landing_errors(plant, base, data),
+        desired_com=data["desired_com_state"][:, 0:2], ik_com_error=data["ik_residuals"][:, 0],
+        ik_foot_error=data["ik_residuals"][:, 1], landing_errors_m=_landing_errors(plant, base, data),
         standing_torso_height_m=walking.standing_torso_height_m,
         min_body_height_m=_min_body_height(plant, walking.model_instance, data["plant_state"], base.t))
 

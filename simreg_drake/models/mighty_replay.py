@@ -29,11 +29,9 @@ from ..viz.markers import WalkMarkers, connect_walk_markers
 from ..viz.recording import recording, set_walk_camera, visualizer_params
 from .controller import LOGGED_PORTS, add_walking_controller, initialize_feet
 
-IK_RESIDUAL_LOGGED_PORTS = (
-    ("com_error", "ik_observer", "com_error"),
-    ("foot_error", "ik_observer", "foot_error"),
-)
-"""The IK's residuals (m), logged by the replay and by the full body (whose pose the plant state gives)."""
+IK_RESIDUAL_LOGGED_PORTS = (("ik_residuals", "ik_observer", "residuals"),)
+"""The IK's residuals [COM, soles] (m, one port), logged by the replay and by the full body (whose pose the plant
+state gives)."""
 IK_LOGGED_PORTS = (("mighty_positions", "ik_observer", "mighty_positions"),) + IK_RESIDUAL_LOGGED_PORTS
 """The IK ports the replay logs every control tick besides :data:`~simreg_drake.models.controller.LOGGED_PORTS`."""
 
@@ -285,6 +283,7 @@ def run_mighty_walk(config: WalkConfig, duration_s: float, meshcat: Meshcat | No
     else:
         fraction = margin = np.zeros(len(q_idx))
     return ReplayResult.extending(
-        base, mighty_positions=q, com_error=data["com_error"][:, 0], foot_error=data["foot_error"][:, 0],
+        base, mighty_positions=q, com_error=data["ik_residuals"][:, 0],
+        foot_error=data["ik_residuals"][:, 1],
         joint_names=tuple(mighty.JOINT_NAMES) if len(q_idx) == len(mighty.JOINT_NAMES) else (),
         joint_range_fraction=fraction, joint_limit_margin_rad=margin)
