@@ -117,18 +117,18 @@ def test_sweep_cells_bisect_on_their_own(monkeypatch):
         with lock:
             seen.append(spec)
         if not spec.pushes:
-            return TrialOutcome(True, False, False, 0.0, True, 6, 0.0, 8.0, 0.0)
+            return TrialOutcome(True, False, False, 0.0, True, 6, 0.0, 3.0, 0.0)
         p = spec.pushes[0]
         ok = p.impulse_ns <= threshold[p.direction_deg]
-        return TrialOutcome(ok, not ok, False, 0.0, ok, 6, 0.0, 8.0, 0.0)
+        return TrialOutcome(ok, not ok, False, 0.0, ok, 6, 0.0, 3.0, 0.0)
 
     monkeypatch.setattr(sweep_module, "run_trial", fake_trial)
     rows = {}
     for name, executor in (("inline", InlineExecutor()), ("shuffled", _Shuffled(4))):
         stats = {}
         rows[name] = sweep_module.push_sweep("pendulum", ["simreg", "zmp-preview"], executor, directions=2,
-                                             phases=["mid"], max_impulse_ns=2.0, tolerance_ns=0.1, progress=None,
-                                             stats=stats)
+                                             phases=["mid"], max_impulse_ns=2.0, tolerance_ns=0.1, duration_s=3.0,
+                                             progress=None, stats=stats)
         assert stats["trials"] == sum(r["trials"] for r in rows[name]) + 1  # + the baseline's undisturbed walk
     assert rows["inline"] == rows["shuffled"]
     for r in rows["inline"]:
@@ -144,13 +144,13 @@ def test_trial_diagram_uses_the_shipped_schedule(monkeypatch):
     from simreg_drake.models.registry import model_spec
     config = WalkConfig().validate()
     spec = model_spec("pendulum")
-    nominal = spec.simulate(spec.build(config), 8.0)
+    nominal = spec.simulate(spec.build(config), 3.0)
 
     def refuse(*args, **kwargs):
         raise AssertionError("the nominal walk ran again")
 
     monkeypatch.setattr(trials, "nominal_result", refuse)
-    t = TrialSpec("pendulum", "zmp-preview", config, (), duration_s=8.0, nominal_events=nominal_events(nominal))
+    t = TrialSpec("pendulum", "zmp-preview", config, (), duration_s=3.0, nominal_events=nominal_events(nominal))
     assert trials.trial_diagram(t).diagram.HasSubsystemNamed("zmp_preview")
 
 
