@@ -127,7 +127,7 @@ def test_sweep_cells_bisect_on_their_own(monkeypatch):
     for name, executor in (("inline", InlineExecutor()), ("shuffled", _Shuffled(4))):
         stats = {}
         rows[name] = sweep_module.push_sweep("pendulum", ["simreg", "zmp-preview"], executor, directions=2,
-                                             phases=["mid"], max_impulse_ns=2.0, tolerance_ns=0.1, duration_s=3.0,
+                                             phases=["mid"], max_impulse_ns=2.0, tolerance_ns=0.1, duration_s=5.0,
                                              progress=None, stats=stats)
         assert stats["trials"] == sum(r["trials"] for r in rows[name]) + 1  # + the baseline's undisturbed walk
     assert rows["inline"] == rows["shuffled"]
