@@ -107,7 +107,7 @@ class FootForceDifferenceControl(LeafSystem):
     def _update(self, context, discrete_state):
         dz, f_l, f_r = context.get_discrete_state(self._dz_index).get_value().tolist()
         s = Support(*self.support_input.Eval(context).tolist())
-        m_l, m_r = (float(v) for v in self.foot_normal_forces_input.Eval(context))
+        m_l, m_r = self.foot_normal_forces_input.Eval(context).tolist()
         f_l += self._alpha * (m_l - f_l)
         f_r += self._alpha * (m_r - f_r)
         if s.left_down > 0.5 and s.right_down > 0.5 and f_l + f_r > self._min_load:

@@ -29,8 +29,8 @@ def stance_from_measurement(foot_positions, sole_positions, support) -> list:
     target onto its measurement feeds a rolling foot back into the whole
     body's pose).
     """
-    out = [float(v) for v in foot_positions]
-    down = Support(*support).grounded()
+    out = foot_positions.tolist() if hasattr(foot_positions, "tolist") else [float(v) for v in foot_positions]
+    down = Support(*(support.tolist() if hasattr(support, "tolist") else support)).grounded()
     if down[0] != down[1]:
         s = 0 if down[0] else 1
         w = 1 - s
