@@ -29,11 +29,9 @@ from ..viz.markers import WalkMarkers, connect_walk_markers
 from ..viz.recording import recording, set_walk_camera, visualizer_params
 from .controller import LOGGED_PORTS, add_walking_controller, initialize_feet
 
-IK_RESIDUAL_LOGGED_PORTS = (
-    ("com_error", "ik_observer", "com_error"),
-    ("foot_error", "ik_observer", "foot_error"),
-)
-"""The IK's residuals (m), logged by the replay and by the full body (whose pose the plant state gives)."""
+IK_RESIDUAL_LOGGED_PORTS = (("ik_residuals", "ik_observer", "residuals"),)
+"""The IK's residuals [COM, soles] (m, one port), logged by the replay and by the full body (whose pose the plant
+state gives)."""
 IK_LOGGED_PORTS = (("mighty_positions", "ik_observer", "mighty_positions"),) + IK_RESIDUAL_LOGGED_PORTS
 """The IK ports the replay logs every control tick besides :data:`~simreg_drake.models.controller.LOGGED_PORTS`."""
 
@@ -200,8 +198,8 @@ def build_mighty_replay_diagram(config: WalkConfig, meshcat: Meshcat | None = No
     (MultibodyPositionToGeometryPose) and ``scene_graph``; with a Meshcat
     also ``meshcat_visualizer`` and ``markers`` (:class:`~simreg_drake.viz.markers.WalkMarkers`,
     Fig. 12's markers), and the camera is put on the walk
-    (:func:`~simreg_drake.viz.recording.set_walk_camera`) unless ``set_camera`` is False.  Loggers
-    ``log_<name>`` for :data:`~simreg_drake.models.controller.LOGGED_PORTS` and
+    (:func:`~simreg_drake.viz.recording.set_walk_camera`) unless ``set_camera`` is False.  Logs
+    (``loggers[name]``, one shared sink ``log``) of :data:`~simreg_drake.models.controller.LOGGED_PORTS` and
     :data:`IK_LOGGED_PORTS`, every ``log_period_s`` (default the control
     period).  ``validate``: refuse a stride mighty cannot reach
     (:func:`validate_mighty_config`).
@@ -286,6 +284,7 @@ def run_mighty_walk(config: WalkConfig, duration_s: float, meshcat: Meshcat | No
     else:
         fraction = margin = np.zeros(len(q_idx))
     return ReplayResult.extending(
-        base, mighty_positions=q, com_error=data["com_error"][:, 0], foot_error=data["foot_error"][:, 0],
+        base, mighty_positions=q, com_error=data["ik_residuals"][:, 0],
+        foot_error=data["ik_residuals"][:, 1],
         joint_names=tuple(mighty.JOINT_NAMES) if len(q_idx) == len(mighty.JOINT_NAMES) else (),
         joint_range_fraction=fraction, joint_limit_margin_rad=margin)

@@ -45,12 +45,12 @@ def context(gt=GT, g=None, com=(0, 0, 0, 0), des=(0.0, 0.0), feet=FEET0):
     ctx = gt.CreateDefaultContext()
     fix(gt, ctx, com_state=com, desired_zmp=des, filtered_foot_positions=feet)
     if g is not None:
-        ctx.SetDiscreteState(list(g))
+        gt.set_gait_state(ctx, g)
     return ctx
 
 
 def state(ctx) -> GaitState:
-    return GaitState(*ctx.get_discrete_state_vector().CopyToVector().tolist())
+    return GaitState(*ctx.get_discrete_state(0).CopyToVector().tolist())
 
 
 def step(gt, ctx) -> GaitState:
@@ -290,7 +290,7 @@ GAIT_CTX = GT.CreateDefaultContext()
 def test_gait_transition_outputs_and_update_finite(case):
     """Any gait state with finite inputs (|x| <= 1e3) gives finite outputs and a finite update."""
     g, com, zd, feet = case
-    GAIT_CTX.SetDiscreteState(list(g))
+    GT.set_gait_state(GAIT_CTX, g)
     fix(GT, GAIT_CTX, com_state=com, desired_zmp=zd, filtered_foot_positions=feet)
     for port in (GT.reference_com_output, GT.support_output, GT.touchdown_output):
         assert np.all(np.isfinite(port.Eval(GAIT_CTX)))

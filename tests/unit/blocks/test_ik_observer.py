@@ -80,13 +80,19 @@ def advance(ik, ctx, ticks):
 
 
 def stored_q(ik, ctx):
-    return ctx.get_discrete_state(0).get_value().copy()
+    """The last tick's solution: the first half of the state group [q, q_prev]."""
+    return ctx.get_discrete_state(0).get_value()[:ik.plant.num_positions()].copy()
+
+
+def stored_q_prev(ik, ctx):
+    """The solution of the tick before the last: the second half of [q, q_prev]."""
+    return ctx.get_discrete_state(0).get_value()[ik.plant.num_positions():].copy()
 
 
 def test_ports(ik):
-    """desired_com (3), foot_positions (6), support (6) -> mighty_positions (27), com_error (1), foot_error (1)."""
+    """desired_com (3), foot_positions (6), support (6) -> mighty_positions (27), com_error, foot_error, residuals (2)."""
     assert ports(ik) == ([("desired_com", 3), ("foot_positions", 6), ("support", 6)],
-                         [("mighty_positions", 27), ("com_error", 1), ("foot_error", 1)])
+                         [("mighty_positions", 27), ("com_error", 1), ("foot_error", 1), ("residuals", 2)])
     assert ik.plant.num_positions() == 27 and ik.plant.num_velocities() == 26
 
 
@@ -142,6 +148,7 @@ def test_standing_targets_match_forward_kinematics(ik, fk_plant):
     foot = max(np.linalg.norm(X_L.translation() - STANDING_FEET[0:3]),
                np.linalg.norm(X_R.translation() - STANDING_FEET[3:6]))
     assert ik.GetOutputPort("foot_error").Eval(ctx)[0] == pytest.approx(foot, abs=1e-9)
+    assert np.allclose(ik.GetOutputPort("residuals").Eval(ctx), [np.linalg.norm(com - [0, 0, H]), foot], atol=1e-9)
     # Soles flat, torso upright.
     for X in (X_L, X_R, X_B):
         assert np.linalg.norm(rotation_error(X.rotation().matrix())) < 1e-4
@@ -194,7 +201,7 @@ def test_warm_start_extrapolates_the_last_two_solutions(ik, fk_plant):
         ik.desired_com_input.FixValue(ctx, [0.002 * k, 0.0, H])
         ik.foot_positions_input.FixValue(ctx, STANDING_FEET)
         sim.AdvanceTo(k * DT + 1e-9)
-    q, q_prev = ctx.get_discrete_state(0).get_value(), ctx.get_discrete_state(1).get_value()
+    q, q_prev = stored_q(ik, ctx), stored_q_prev(ik, ctx)
     assert not np.allclose(q, q_prev)
     start = ik.warm_start(ctx)
     expected = 2.0 * q - q_prev

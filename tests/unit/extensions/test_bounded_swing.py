@@ -54,7 +54,8 @@ def test_one_update_is_one_bounded_step_per_foot():
     s.foot_targets_input.FixValue(ctx, [0.0, 0.04, 0.1, -0.04])
     new = update_once(s, ctx)
     (px, py), (vx, vy) = bounded_step((0.0, -0.04), (0.0, 0.0), (0.1, -0.04), 0.5, 10.0, 1e-3)
-    np.testing.assert_allclose(new, [0.0, 0.04, px, py, 0.0, 0.0, vx, vy])
+    np.testing.assert_allclose(new, [0.0, 0.04, px, py])
+    np.testing.assert_allclose(ctx.get_discrete_state(1).get_value(), [0.0, 0.0, vx, vy])
     np.testing.assert_allclose(s.filtered_foot_positions_output.Eval(ctx), [0.0, 0.04, px, py])
 
 

@@ -14,7 +14,7 @@ from simreg_drake.models.mighty_dynamic import (FULL_BODY_LOGGED_PORTS, build_mi
                                                 mighty_dynamic_walk_config)
 from simreg_drake.models.mighty_replay import IK_RESIDUAL_LOGGED_PORTS, mighty_walk_config
 
-EXTRAS = {"feedforward", "stance_feedback", "foot_force_control", "observer_zmp", "ik_error"}
+EXTRAS = {"feedforward", "stance_feedback", "foot_force_control", "observer_zmp"}
 
 
 @pytest.fixture(scope="module")

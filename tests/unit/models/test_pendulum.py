@@ -22,9 +22,9 @@ def _names(walking):
 
 
 def test_walking_diagram_systems_and_loggers():
-    """build_walking_diagram: the plant, push_force and the controller blocks by name, a logger per LOGGED_PORTS."""
+    """build_walking_diagram: the plant, push_force and the controller blocks by name, a logged port per LOGGED_PORTS."""
     walking = build_walking_diagram(CFG)
-    assert _names(walking) == SIMREG_SYSTEMS | {f"log_{n}" for n, _, _ in LOGGED_PORTS}
+    assert _names(walking) == SIMREG_SYSTEMS | {"log", "log_ports"}
     assert set(walking.loggers) == {n for n, _, _ in LOGGED_PORTS}
     assert isinstance(walking.system("plant"), InvertedPendulumPlant)
     assert isinstance(walking.system("push_force"), PushForce)

@@ -111,5 +111,5 @@ def test_fixed_states_give_their_own_com_in_two_contexts(mighty_estimator):
 def test_needs_both_sole_frames(mighty_estimator):
     """sole_frames must be the (left, right) pair."""
     plant, instance, frames, _, _ = mighty_estimator
-    with pytest.raises(ConfigError, match="^sole_frames"):
+    with pytest.raises(ConfigError, match="sole_frames"):
         ComEstimator(plant, [instance], frames[:1])

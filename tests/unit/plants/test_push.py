@@ -15,22 +15,27 @@ from simreg_drake.core.push import Push
 from simreg_drake.errors import ConfigError
 from simreg_drake.plants.pendulum import InvertedPendulumPlant
 from simreg_drake.plants.push import PushForce, PushSpatialForce
-from tests.helpers.systems import ports, simulate_open_loop
+from tests.helpers.systems import feedthrough, ports, simulate_open_loop, update_once
 
 CFG = WalkConfig().validate()
 
 
 def test_push_force_ports_and_two_contexts():
-    """No input, external_force (2): a function of time and of each context's own pushes."""
+    """No input, external_force (2): the force of each context's own pushes at the last tick, held."""
     sys_ = PushForce((Push(0.5, 3.0, -4.0, 0.2),))
     assert ports(sys_) == ([], [("external_force", 2)])
+    assert feedthrough(sys_) == {}
     a, b = sys_.CreateDefaultContext(), sys_.CreateDefaultContext()
-    for t, f in ((0.4, (0, 0)), (0.5, (3, -4)), (0.69, (3, -4)), (0.7, (0, 0))):
+    for t, f in ((0.4, (0, 0)), (0.5, (3, -4)), (0.699, (3, -4)), (0.7, (0, 0))):
         a.SetTime(t)
+        update_once(sys_, a)
+        assert sys_.external_force_output.Eval(a).tolist() == pytest.approx(f)
+        a.SetTime(t + 0.0005)  # between ticks the output is the tick's force, held
         assert sys_.external_force_output.Eval(a).tolist() == pytest.approx(f)
     sys_.set_pushes(b, [Push(0.0, 1.0, 1.0, 10.0)])
-    a.SetTime(0.6)
-    b.SetTime(0.6)
+    for ctx in (a, b):
+        ctx.SetTime(0.6)
+        update_once(sys_, ctx)
     assert sys_.external_force_output.Eval(a).tolist() == pytest.approx([3, -4])
     assert sys_.external_force_output.Eval(b).tolist() == pytest.approx([1, 1])
     assert sys_.pushes(a) == (Push(0.5, 3.0, -4.0, 0.2),)
@@ -50,10 +55,11 @@ def test_push_force_refuses_bad_pushes():
 
 
 def test_push_force_short_simulation_logs_the_push():
-    """Simulated alone, the logged force is the push inside its window and zero outside."""
+    """Simulated alone, the logged force is the push over its window's five ticks and zero outside."""
     out = simulate_open_loop(PushForce((Push(0.01, 2.0, -1.0, 0.005),)), {}, 0.03)
     t, f = out["external_force"]
-    inside = (t >= 0.01 - 1e-9) & (t < 0.015 - 1e-9)
+    # A logger at t_k reads the state before that tick's update: the force held over (t_k-1, t_k].
+    inside = (t > 0.01 + 1e-9) & (t < 0.015 + 1e-9)
     assert inside.sum() == 5
     np.testing.assert_array_equal(f[inside], [[2.0, -1.0]] * 5)
     np.testing.assert_array_equal(f[~inside], 0.0)
@@ -93,8 +99,7 @@ def test_push_spatial_force_applies_at_the_given_point():
     (f,) = push.spatial_forces_output.Eval(ctx)
     assert int(f.body_index) == 3 and f.p_BoBq_B.tolist() == pytest.approx([0.01, -0.02, 0.03])
     ctx.SetTime(2.0)
-    (f,) = push.spatial_forces_output.Eval(ctx)
-    assert f.F_Bq_W.translational().tolist() == [0.0, 0.0, 0.0]
+    assert push.spatial_forces_output.Eval(ctx) == []  # no push: no applied force at all
 
 
 def _pendulum_with_push(push, zmp):

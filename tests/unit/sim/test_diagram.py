@@ -23,13 +23,14 @@ def _diagram():
 
 
 def test_add_port_loggers_names_and_sizes():
-    """A VectorLogSink 'log_<name>' per entry, of its port's size; systems and ports by object or name."""
+    """One shared VectorLogSink 'log' behind a Multiplexer 'log_ports'; each entry its port's rows, by object or name."""
     diagram, loggers = _diagram()
     assert list(loggers) == ["by_name", "by_object", "by_port_name", "by_port"]
-    for name, sink in loggers.items():
-        assert isinstance(sink, VectorLogSink) and sink.get_name() == f"log_{name}"
-        assert diagram.GetSubsystemByName(f"log_{name}") is sink
-    assert [s.get_input_port().size() for s in loggers.values()] == [2, 1, 3, 2]
+    sink = diagram.GetSubsystemByName("log")
+    assert isinstance(sink, VectorLogSink) and sink.get_input_port().size() == 8
+    assert diagram.GetSubsystemByName("log_ports").num_input_ports() == 4
+    assert all(logged.sink is sink for logged in loggers.values())
+    assert [(logged.start, logged.size) for logged in loggers.values()] == [(0, 2), (2, 1), (3, 3), (6, 2)]
 
 
 def test_loggers_sample_their_ports_every_period():
