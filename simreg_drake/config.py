@@ -21,6 +21,7 @@ from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 
 from .core.foot_location import FootLocationParams
 from .core.polygon import Sole
+from .core.stepping import AdaptiveStepping, StepBounds
 from .core.swing import SWING_PROFILES
 from .errors import ConfigError
 
@@ -194,6 +195,37 @@ class WalkConfig:
     """``modified`` reading only: after the last step the reference moves to
     the feet midpoint once the COM is slower than this."""
 
+    # --- the legs' step bounds (both controllers and the capture bound) ---
+    max_step_length_m: float = 0.45
+    """A step lands at most this far from the pivot foot along x, ahead or behind (m)."""
+    max_step_width_m: float = 0.25
+    """A step lands at most this far from the pivot foot across, in y (m)."""
+    min_swing_s: float = 0.15
+    """A swing lasts at least this long (s)."""
+
+    # --- adaptive stepping (beyond the paper; ``reading: modified`` only) ---
+    adaptive_stepping: bool = True
+    """Beyond the paper: the swing under way re-decides every tick where and
+    when it lands (:mod:`~simreg_drake.core.stepping`): the landing circle of
+    eq. (10) grows to reach ``capture_margin_m`` beyond the COM's capture
+    point, the foot lands when it reaches the step bounds, early for a push
+    toward the stance side, and recovery steps (beyond ``steps``) are taken
+    in any stage while the simulated ZMP is more than ``recovery_margin_m``
+    outside the double support; eq. (6)'s lateral ratio is then
+    ``adaptive_lambda_y``.  Without effect under ``reading: literal`` (the
+    paper as printed)."""
+    capture_margin_m: float = 0.02
+    """Adaptive stepping: a walk's step lands at least this far (m) beyond the COM's capture point, and a
+    recovery step once the support holds the capture point this far inside (at least 0).  Negative: the
+    landing circle grows only once the capture point is that far beyond the nominal landing point (the
+    full body's undisturbed walk lands up to 9 mm behind it)."""
+    recovery_margin_m: float = 0.03
+    """Adaptive stepping: a recovery step is taken while the simulated ZMP is more than this (m) outside
+    the double support (the undisturbed walks stay within 0.024 m)."""
+    adaptive_lambda_y: float = 1.5
+    """Adaptive stepping: eq. (6)'s lateral step ratio (> 1) in place of ``lambda_y`` (3 over-corrects a
+    lateral push)."""
+
     # --- sole and initial stance ---
     sole_toe_m: float = 0.055
     sole_heel_m: float = 0.04
@@ -238,9 +270,28 @@ class WalkConfig:
 
     @property
     def foot_location(self) -> FootLocationParams:
-        """The constants of eq. (6)-(8) for the foot planner."""
-        return FootLocationParams(self.lambda_x, self.lambda_y, self.a_m2, self.inner_boundary_offset_m,
+        """The constants of eq. (6)-(8) for the foot planner (``adaptive_lambda_y`` with adaptive stepping)."""
+        lambda_y = self.adaptive_lambda_y if self.adapts_steps else self.lambda_y
+        return FootLocationParams(self.lambda_x, lambda_y, self.a_m2, self.inner_boundary_offset_m,
                                   self.max_foot_lag_m)
+
+    @property
+    def step_bounds(self) -> StepBounds:
+        """The legs' step bounds (``max_step_length_m``, ``max_step_width_m``, ``min_swing_s``)."""
+        return StepBounds(self.max_step_length_m, self.max_step_width_m, self.min_swing_s)
+
+    @property
+    def adapts_steps(self) -> bool:
+        """True when adaptive stepping acts: ``adaptive_stepping`` under ``reading: modified``."""
+        return bool(self.adaptive_stepping) and self.reading == "modified"
+
+    @property
+    def adaptive(self) -> AdaptiveStepping | None:
+        """The constants of adaptive stepping, or None when it does not act (:attr:`adapts_steps`)."""
+        if not self.adapts_steps:
+            return None
+        return AdaptiveStepping(self.step_bounds, self.omega, self.capture_margin_m, self.recovery_margin_m,
+                                self.inner_boundary_offset_m, self.sole_side_m)
 
     def validate(self) -> "WalkConfig":
         """Raises ConfigError naming the first field out of its range."""
@@ -293,6 +344,27 @@ class WalkConfig:
         if self.reading not in READINGS:
             raise ConfigError(f"reading: must be one of {READINGS}, got {self.reading!r}")
         _positive(self, "settle_speed_mps")
+        for name in ("max_step_length_m", "max_step_width_m"):
+            v = getattr(self, name)
+            if not _finite(v) or not 0.0 < v <= 2.0:
+                raise ConfigError(f"{name}: must be in (0, 2] m, got {v}")
+        if self.max_step_width_m <= self.inner_boundary_offset_m:
+            raise ConfigError(f"max_step_width_m: must be > inner_boundary_offset_m = {self.inner_boundary_offset_m} m "
+                              f"(a step must clear eq. 8's inner boundary), got {self.max_step_width_m}")
+        v = self.min_swing_s
+        if not _finite(v) or not 0.0 <= v <= 2.0:
+            raise ConfigError(f"min_swing_s: must be in [0, 2] s, got {v}")
+        if not isinstance(self.adaptive_stepping, bool):
+            raise ConfigError(f"adaptive_stepping: must be true or false, got {self.adaptive_stepping!r}")
+        v = self.capture_margin_m
+        if not _finite(v) or not -0.2 <= v <= 0.5:
+            raise ConfigError(f"capture_margin_m: must be in [-0.2, 0.5] m, got {v}")
+        v = self.recovery_margin_m
+        if not _finite(v) or not 0.0 <= v <= 0.5:
+            raise ConfigError(f"recovery_margin_m: must be in [0, 0.5] m, got {v}")
+        v = self.adaptive_lambda_y
+        if not _finite(v) or v <= 1.0:
+            raise ConfigError(f"adaptive_lambda_y: must be > 1 (eq. 6), got {v}")
         for name in ("sole_toe_m", "sole_heel_m", "sole_side_m"):
             _positive(self, name)
         _positive(self, "foot_y_m")

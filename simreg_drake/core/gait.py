@@ -50,6 +50,15 @@ class GaitState(NamedTuple):
     ref_x: float
     """Referential COM of eq. (11) set at the last transition (before any swing blend)."""
     ref_y: float
+    liftoff_t: float = 0.0
+    """Beyond the paper (adaptive stepping): time of the last lift-off (s)."""
+    recovery: float = 0.0
+    """Beyond the paper: 1 while the swing under way is a recovery step (not one of the walk's ``steps``)."""
+    recovery_steps: float = 0.0
+    """Beyond the paper: recovery touchdowns so far (not counted in ``steps_done``)."""
+    capture: float = 0.0
+    """Beyond the paper: 1 while the swing under way was started by the recovery rule (it goes for the
+    capture point and lands once the support covers it)."""
 
     @property
     def is_single(self) -> bool:
