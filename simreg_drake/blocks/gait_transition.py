@@ -2,12 +2,25 @@
 
 import math
 
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 
-from ..core.gait import (DOUBLE, GAIT_STATE_SIZE, LEFT, RIGHT, SETTLED, SINGLE, STOPPING, SUPPORT_SIZE, WALKING,
-                         GaitState)
-from ..core.polygon import Sole, inside_edges, sole_edges
+from ..core.gait import (DOUBLE, LEFT, RIGHT, SETTLED, SINGLE, STOPPING, SUPPORT_SIZE, WALKING, GaitState,
+                         support_region)
+from ..core.polygon import Sole, inside_edges, polygon_edges, project_edges, sole_edges
+from ..core.stepping import (AdaptiveStepping, adapted_radius, capture_point, clamp_outside_inner_boundary,
+                             clamp_to_step_bounds, pushed_toward_stance, recovery_kicking_foot,
+                             within_step_bounds)
 from ..core.swing import landing_radius, swing_progress
+
+# The transition a tick's update makes (the ``transition`` cache entry): (kind, ...).
+_STAY = ("stay",)
+_LAND = ("land",)
+_SETTLE = ("settle",)
+# ("radius", r): adaptive stepping re-sizes the landing circle of the swing under way (m).
+# ("lift", pivot, recovery, capture): the foot other than ``pivot`` lifts; ``recovery``: not one of the
+# walk's steps; ``capture``: lifted by the recovery rule (the desired ZMP is transferred into the pivot
+# sole at once and the swing goes for the capture point).
 
 
 class GaitTransition(LeafSystem):
@@ -39,11 +52,37 @@ class GaitTransition(LeafSystem):
       to the midpoint once the COM is slower than ``settle_speed_mps``
       (``modified``).
 
-    ``touchdown`` is 1 during the tick whose update lands the foot, so the
-    simulated regulator can reset its ZMP in the same tick.  Arguments:
-    ``sole`` the controller's sole rectangle, ``stride_m`` s and ``r`` of
-    eq. (10)-(11), ``initial_feet`` ((left x, y), (right x, y)) in m,
-    ``first_swing_foot`` ``"left"`` or ``"right"``.
+    Beyond the paper, with ``adaptive`` (an
+    :class:`~simreg_drake.core.stepping.AdaptiveStepping`; docs/paper.md,
+    "Adaptive stepping"), every tick of a swing re-decides it:
+
+    * the landing radius grows to reach the capture margin beyond the COM's
+      capture point xi = x + xdot / omega along x
+      (:func:`~simreg_drake.core.stepping.adapted_radius`);
+    * no touchdown before ``min_swing_s``; after it, also when the foot
+      reaches the step bounds, and when the capture point has gone beyond the
+      pivot sole's outer edge (a push toward the stance side: the swing foot
+      lands so that the other foot can step out);
+    * in double support, in any stage, a **recovery step** is taken while
+      the simulated ZMP is more than ``recovery_margin_m`` outside the support
+      and the capture point outside it too, by the foot on the capture
+      point's side when it is beyond the feet laterally (the other foot would
+      cross the legs), else by the foot the walk would kick; it lifts at once
+      (the desired ZMP is transferred into the pivot sole, and the simulated
+      ZMP reset to it as at a touchdown).  A step out of the walk's
+      alternation or after its ``steps`` is a recovery step: it counts in
+      ``recovery_steps``, not in ``steps_done``, and its swing lands as soon
+      as the support covers the capture point (with the capture margin);
+    * the landed foot stands within the step bounds and outside eq. (8)'s
+      inner boundary.
+
+    ``touchdown`` is 1 during the tick whose update lands the foot (or makes
+    a transfer lift-off), so the simulated regulator can reset its ZMP to
+    ``zmp_reset`` in the same tick: the desired ZMP before landing, or at a
+    transfer lift-off the simulated ZMP's nearest point of the pivot sole.
+    Arguments: ``sole`` the controller's sole rectangle, ``stride_m`` s and
+    ``r`` of eq. (10)-(11), ``initial_feet`` ((left x, y), (right x, y)) in
+    m, ``first_swing_foot`` ``"left"`` or ``"right"``.
 
     .. pydrake_system::
 
@@ -51,6 +90,7 @@ class GaitTransition(LeafSystem):
         input_ports:
         - com_state
         - desired_zmp
+        - simulated_zmp
         - filtered_foot_positions
         - foot_contact (optional)
         output_ports:
@@ -58,11 +98,13 @@ class GaitTransition(LeafSystem):
         - reference_com
         - support
         - touchdown
+        - zmp_reset
     """
 
     def __init__(self, *, sole: Sole, stride_m: float, r: float, steps: int, initial_feet,
                  first_swing_foot: str = "right", modified_reading: bool = True, settle_speed_mps: float = 0.05,
-                 period_s: float = 0.001, contact_touchdown_theta: float = 1.0):
+                 period_s: float = 0.001, contact_touchdown_theta: float = 1.0,
+                 adaptive: AdaptiveStepping | None = None):
         super().__init__()
         self._sole = tuple(sole)
         self._stride, self._r, self._steps = float(stride_m), float(r), int(steps)
@@ -71,21 +113,32 @@ class GaitTransition(LeafSystem):
         self._modified = bool(modified_reading)
         self._settle_speed = float(settle_speed_mps)
         self._contact_theta = float(contact_touchdown_theta)
+        self._adaptive = None if adaptive is None else AdaptiveStepping(*adaptive)
         self.com_state_input = self.DeclareVectorInputPort("com_state", 4)
         self.desired_zmp_input = self.DeclareVectorInputPort("desired_zmp", 2)
+        # Read by adaptive stepping only: its excursion outside the support asks for a recovery step.
+        self.simulated_zmp_input = self.DeclareVectorInputPort("simulated_zmp", 2)
         self.filtered_foot_positions_input = self.DeclareVectorInputPort("filtered_foot_positions", 4)
         # Optional (the full body): which feet the plant reports on the ground, 1/0 (left, right).
         self.foot_contact_input = self.DeclareVectorInputPort("foot_contact", 2)
         self._state_index = self.DeclareDiscreteState(BasicVector(list(self.initial_gait_state())))
         xd = {self.xd_ticket()}
         feet = {self.filtered_foot_positions_input.ticket(), self.foot_contact_input.ticket()}
+        # The tick's transition, read by the update and by the outputs that announce it.
+        inputs = {p.ticket() for p in (self.com_state_input, self.desired_zmp_input, self.simulated_zmp_input)}
+        self.transition_cache = self.DeclareCacheEntry(
+            "transition", ValueProducer(allocate=lambda: AbstractValue.Make(_STAY), calc=self._calc_transition),
+            prerequisites_of_calc=xd | feet | inputs | {self.time_ticket()})
         self.gait_state_output = self.DeclareStateOutputPort("gait_state", self._state_index)
         self.reference_com_output = self.DeclareVectorOutputPort(
             "reference_com", 2, self._calc_reference_com, prerequisites_of_calc=xd | feet)
         self.support_output = self.DeclareVectorOutputPort(
             "support", SUPPORT_SIZE, self._calc_support, prerequisites_of_calc=xd)
         self.touchdown_output = self.DeclareVectorOutputPort(
-            "touchdown", 1, self._calc_touchdown, prerequisites_of_calc=xd | feet)
+            "touchdown", 1, self._calc_touchdown, prerequisites_of_calc={self.transition_cache.ticket()})
+        self.zmp_reset_output = self.DeclareVectorOutputPort(
+            "zmp_reset", 2, self._calc_zmp_reset,
+            prerequisites_of_calc={self.transition_cache.ticket(), self.desired_zmp_input.ticket()})
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
 
     # ------------------------------------------------------------------ state
@@ -110,15 +163,106 @@ class GaitTransition(LeafSystem):
         k = g.kicking_foot
         return swing_progress(feet[2 * k:2 * k + 2], g.kick0_xy, g.radius)
 
-    def _lands(self, g: GaitState, feet, context) -> bool:
-        if not g.is_single:
+    def _capture_point(self, context) -> tuple:
+        x, y, vx, vy = self.com_state_input.Eval(context).tolist()
+        w = self._adaptive.omega
+        return capture_point(x, vx, w), capture_point(y, vy, w)
+
+    # ------------------------------------------------------------- transition
+    def _calc_transition(self, context, value):
+        value.set_value(self._decide(context))
+
+    def _decide(self, context) -> tuple:
+        g = self._state(context)
+        if g.is_single:
+            feet = self.filtered_foot_positions_input.Eval(context).tolist()
+            if self._lands(g, feet, context):
+                return _LAND
+            if self._adaptive is None:
+                return _STAY
+            radius = self._swing_radius(g, context)
+            return _STAY if radius == g.radius else ("radius", radius)
+        if self._adaptive is not None:
+            k = self._recovery_foot(g, context)
+            if k is not None:
+                # A step of the foot the walk kicks next, while walking, is one of the walk's steps.
+                recovery = k != g.kicking_foot or g.stage != WALKING
+                return ("lift", 1 - k, recovery, True)
+        if g.stage == WALKING:
+            return ("lift", g.pivot_foot, False, False) if self._walk_liftoff(g, context) else _STAY
+        if g.stage == STOPPING:
+            vx, vy = self.com_state_input.Eval(context).tolist()[2:4]
+            return _SETTLE if math.hypot(vx, vy) < self._settle_speed else _STAY
+        return _STAY
+
+    def _walk_liftoff(self, g: GaitState, context) -> bool:
+        """The walk's lift-off rule: a step is needed and the desired ZMP is inside the pivot sole."""
+        if g.stage != WALKING:
             return False
+        px, py = g.foot_xy(g.pivot_foot)
+        sole = sole_edges(px, py, *self._sole)
+        # A step is needed only while eq. (11) puts the reference outside the
+        # pivot sole ("locating ref p_G out of the supporting region on
+        # purpose"); otherwise the pivot alone can hold the COM there.
+        zx, zy = self.desired_zmp_input.Eval(context).tolist()
+        return inside_edges(sole, zx, zy) and not inside_edges(sole, g.ref_x, g.ref_y)
+
+    def _lands(self, g: GaitState, feet, context) -> bool:
         theta = self._progress(g, feet)
-        if theta >= 1.0:
+        if self._adaptive is not None:
+            a = self._adaptive
+            if context.get_time() - g.liftoff_t < a.bounds.min_swing_s - 1e-9:
+                return False
+            k = g.kicking_foot
+            fx, fy = feet[2 * k:2 * k + 2]
+            px, py = g.foot_xy(1 - k)
+            if theta >= 1.0 or not within_step_bounds(fx, fy, px, py, a.bounds):
+                return True
+            cx, cy = self._capture_point(context)
+            if g.capture > 0.5:
+                if self._covers(g, fx, fy, cx, cy):
+                    return True
+            elif pushed_toward_stance(cy, py, k == LEFT, a.side_m, a.cover_margin_m):
+                return True
+        elif theta >= 1.0:
             return True
         if theta < self._contact_theta or not self.foot_contact_input.HasValue(context):
             return False
         return self.foot_contact_input.Eval(context)[g.kicking_foot] > 0.5
+
+    def _covers(self, g: GaitState, fx, fy, cx, cy) -> bool:
+        """Would the support, the kicking foot landing at (fx, fy), hold (cx, cy) within the capture margin?"""
+        sup = g.with_foot(g.kicking_foot, (fx, fy))._replace(phase=DOUBLE).support()
+        edges = polygon_edges(support_region(sup, *self._sole))
+        return inside_edges(edges, cx, cy, -self._adaptive.cover_margin_m)
+
+    def _swing_radius(self, g: GaitState, context) -> float:
+        """Adaptive stepping: the landing radius (m) of the swing under way at this tick."""
+        a = self._adaptive
+        cx, cy = self._capture_point(context)
+        if g.capture > 0.5:  # no nominal step: the circle through the capture point, plus the margin
+            return math.hypot(cx - g.kick0_x, cy - g.kick0_y) + a.cover_margin_m
+        px = g.foot_xy(g.pivot_foot)[0]
+        return adapted_radius(landing_radius(px, g.kick0_x, self._stride), cx, g.kick0_x, a.capture_margin_m)
+
+    def _recovery_foot(self, g: GaitState, context):
+        """Adaptive stepping, double support: the foot to kick for a recovery step, or None if none is needed.
+
+        A step is needed while the simulated ZMP is more than the recovery
+        margin outside the support (the paper's own trigger of a foot
+        relocation) and the capture point is outside it too (else the
+        support alone can still bring the COM to rest).
+        """
+        a = self._adaptive
+        zx, zy = self.simulated_zmp_input.Eval(context).tolist()
+        edges = polygon_edges(support_region(g.support(), *self._sole))
+        nx, ny = project_edges(edges, zx, zy)
+        if math.hypot(zx - nx, zy - ny) <= a.recovery_margin_m:
+            return None
+        cx, cy = self._capture_point(context)
+        if inside_edges(edges, cx, cy):
+            return None
+        return recovery_kicking_foot(cx, cy, g.foot_xy(LEFT), g.foot_xy(RIGHT), self._sole)
 
     # ---------------------------------------------------------------- outputs
     def _calc_reference_com(self, context, output):
@@ -133,48 +277,66 @@ class GaitTransition(LeafSystem):
         output.SetFromVector(self._state(context).support())
 
     def _calc_touchdown(self, context, output):
-        g = self._state(context)
-        lands = self._lands(g, self.filtered_foot_positions_input.Eval(context).tolist(), context)
-        output.SetAtIndex(0, 1.0 if lands else 0.0)
+        t = self.transition_cache.Eval(context)
+        output.SetAtIndex(0, 1.0 if t is _LAND or (t[0] == "lift" and t[3]) else 0.0)
+
+    def _calc_zmp_reset(self, context, output):
+        t = self.transition_cache.Eval(context)
+        if t[0] == "lift" and t[3]:
+            px, py = self._state(context).foot_xy(t[1])
+            zx, zy = self.simulated_zmp_input.Eval(context).tolist()
+            output.SetFromVector(project_edges(sole_edges(px, py, *self._sole), zx, zy))
+        else:
+            output.SetFromVector(self.desired_zmp_input.Eval(context))
 
     # ----------------------------------------------------------------- update
     def _update(self, context, discrete_state):
         # discrete_state arrives holding the current state: a tick that changes
         # nothing (most of them) returns without writing.
+        t = self.transition_cache.Eval(context)
+        if t is _STAY:
+            return
         g = self._state(context)
-        if g.is_single:
-            feet = self.filtered_foot_positions_input.Eval(context).tolist()
-            if not self._lands(g, feet, context):
-                return
-            k = g.kicking_foot
-            g = g.with_foot(k, feet[2 * k:2 * k + 2])._replace(phase=DOUBLE, pivot=float(k),
-                                                               steps_done=g.steps_done + 1)
-            if g.steps_done < self._steps:
-                g = self._walking_reference(g)
-            else:
-                mid_x, mid_y = g.feet_midpoint()
-                if self._modified:
-                    g = g._replace(stage=STOPPING, ref_x=mid_x, ref_y=g.foot_xy(k)[1])
-                else:
-                    g = g._replace(stage=SETTLED, ref_x=mid_x, ref_y=mid_y)
-        elif g.stage == WALKING:
-            p = g.pivot_foot
-            px, py = g.foot_xy(p)
-            sole = sole_edges(px, py, *self._sole)
-            # A step is needed only while eq. (11) puts the reference outside the
-            # pivot sole ("locating ref p_G out of the supporting region on
-            # purpose"); otherwise the pivot alone can hold the COM there.
-            zx, zy = self.desired_zmp_input.Eval(context).tolist()
-            if not (inside_edges(sole, zx, zy) and not inside_edges(sole, g.ref_x, g.ref_y)):
-                return
-            kx, ky = g.foot_xy(1 - p)
-            g = g._replace(phase=SINGLE, kick0_x=kx, kick0_y=ky, radius=landing_radius(px, kx, self._stride))
-        elif g.stage == STOPPING:
-            vx, vy = self.com_state_input.Eval(context).tolist()[2:4]
-            if not math.hypot(vx, vy) < self._settle_speed:
-                return
+        kind = t[0]
+        if kind == "radius":
+            g = g._replace(radius=t[1])
+        elif kind == "land":
+            g = self._touchdown(g, self.filtered_foot_positions_input.Eval(context).tolist())
+        elif kind == "lift":
+            g = self._liftoff(g, t[1], t[2], t[3], context)
+        else:  # settle
             mid_x, mid_y = g.feet_midpoint()
             g = g._replace(stage=SETTLED, ref_x=mid_x, ref_y=mid_y)
-        else:
-            return
         discrete_state.get_mutable_vector(self._state_index).SetFromVector(g)
+
+    def _liftoff(self, g: GaitState, pivot: int, recovery: bool, capture: bool, context) -> GaitState:
+        px = g.foot_xy(pivot)[0]
+        kx, ky = g.foot_xy(1 - pivot)
+        g = g._replace(phase=SINGLE, pivot=float(pivot), kick0_x=kx, kick0_y=ky,
+                       radius=landing_radius(px, kx, self._stride))
+        if self._adaptive is None:
+            return g
+        g = g._replace(liftoff_t=context.get_time(), recovery=1.0 if recovery else 0.0,
+                       capture=1.0 if capture else 0.0)
+        return g._replace(radius=self._swing_radius(g, context))
+
+    def _touchdown(self, g: GaitState, feet) -> GaitState:
+        k = g.kicking_foot
+        xy = feet[2 * k:2 * k + 2]
+        if self._adaptive is not None:
+            a = self._adaptive
+            px, py = g.foot_xy(1 - k)
+            fx, fy = clamp_to_step_bounds(xy[0], xy[1], px, py, a.bounds)
+            xy = fx, clamp_outside_inner_boundary(fy, py, k == LEFT, a.inner_boundary_offset_m)
+        recovery = g.recovery > 0.5
+        g = g.with_foot(k, xy)._replace(phase=DOUBLE, pivot=float(k), recovery=0.0, capture=0.0)
+        if recovery:  # not one of the walk's steps
+            g = g._replace(recovery_steps=g.recovery_steps + 1)
+        else:
+            g = g._replace(steps_done=g.steps_done + 1)
+        if g.stage == WALKING and g.steps_done < self._steps:
+            return self._walking_reference(g)
+        mid_x, mid_y = g.feet_midpoint()
+        if self._modified:
+            return g._replace(stage=STOPPING, ref_x=mid_x, ref_y=g.foot_xy(k)[1])
+        return g._replace(stage=SETTLED, ref_x=mid_x, ref_y=mid_y)

@@ -36,7 +36,10 @@ class SimulatedRegulator(LeafSystem):
     resetting the simulated ZMP for the actually desired ZMP").
 
     Sampled every ``period_s`` (zero-order hold on u, exact for the
-    integrator x~_Z); starts at ``initial_zmp_m`` (x, y).
+    integrator x~_Z); starts at ``initial_zmp_m`` (x, y).  Beyond the paper,
+    the value it resets to comes on ``zmp_reset`` when connected (the gait
+    transition's: the desired ZMP at a touchdown, or its new value at an
+    adaptive-stepping transfer lift-off), else the desired ZMP.
 
     .. pydrake_system::
 
@@ -46,6 +49,7 @@ class SimulatedRegulator(LeafSystem):
         - reference_com
         - desired_zmp
         - touchdown
+        - zmp_reset (optional)
         output_ports:
         - simulated_zmp
     """
@@ -62,6 +66,7 @@ class SimulatedRegulator(LeafSystem):
         self.reference_com_input = self.DeclareVectorInputPort("reference_com", 2)
         self.desired_zmp_input = self.DeclareVectorInputPort("desired_zmp", 2)
         self.touchdown_input = self.DeclareVectorInputPort("touchdown", 1)
+        self.zmp_reset_input = self.DeclareVectorInputPort("zmp_reset", 2)
         self._zmp_index = self.DeclareDiscreteState(BasicVector(np.asarray(initial_zmp_m, float)))
         self.simulated_zmp_output = self.DeclareStateOutputPort("simulated_zmp", self._zmp_index)
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
@@ -75,7 +80,8 @@ class SimulatedRegulator(LeafSystem):
 
     def _update(self, context, discrete_state):
         if self.touchdown_input.Eval(context)[0] > 0.5:
-            new = self.desired_zmp_input.Eval(context)
+            reset = self.zmp_reset_input if self.zmp_reset_input.HasValue(context) else self.desired_zmp_input
+            new = reset.Eval(context)
         else:
             zx, zy = context.get_discrete_state(self._zmp_index).get_value().tolist()
             x, y, vx, vy = self.com_state_input.Eval(context).tolist()

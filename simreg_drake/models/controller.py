@@ -56,9 +56,10 @@ def add_walking_controller(builder: DiagramBuilder, config: WalkConfig, com_stat
         sole=c.sole, stride_m=c.stride_m, r=c.r, steps=c.steps, initial_feet=c.initial_feet,
         first_swing_foot=c.first_swing_foot, modified_reading=c.reading == "modified",
         settle_speed_mps=c.settle_speed_mps, period_s=c.control_period_s,
-        contact_touchdown_theta=contact_touchdown_theta))
+        contact_touchdown_theta=contact_touchdown_theta, adaptive=c.adaptive))
     s["foot_planner"] = builder.AddNamedSystem("foot_planner", FootPlanner(
-        c.foot_location, land_on_circle=c.land_on_circle))
+        c.foot_location, land_on_circle=c.land_on_circle, adaptive=c.adaptive, stride_m=c.stride_m,
+        lead_s=2.0 * c.filter_tau_s))
     # The planner's output is sampled like every other controller signal, so
     # the continuous filters see a piecewise-constant input.
     s["foot_target_hold"] = builder.AddNamedSystem("foot_target_hold", ZeroOrderHold(c.control_period_s, 4))
@@ -80,9 +81,11 @@ def add_walking_controller(builder: DiagramBuilder, config: WalkConfig, com_stat
         builder.Connect(com_state_port, port)
     builder.Connect(gait.reference_com_output, reg.reference_com_input)
     builder.Connect(gait.touchdown_output, reg.touchdown_input)
+    builder.Connect(gait.zmp_reset_output, reg.zmp_reset_input)
     builder.Connect(gait.support_output, sat.support_input)
     builder.Connect(reg.simulated_zmp_output, sat.simulated_zmp_input)
     builder.Connect(reg.simulated_zmp_output, plan.simulated_zmp_input)
+    builder.Connect(reg.simulated_zmp_output, gait.simulated_zmp_input)
     for port in (reg.desired_zmp_input, gait.desired_zmp_input, plan.desired_zmp_input):
         builder.Connect(sat.desired_zmp_output, port)
     adder = connect_desired_zmp(builder, obs, sat.desired_zmp_output, observer_zmp_offset_port)

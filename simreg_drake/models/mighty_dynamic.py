@@ -119,6 +119,10 @@ def mighty_dynamic_walk_config() -> WalkConfig:
       the first two of these pieces, at 3 rad/s the 20 steps fell at the
       16th, at 2 rad/s in the stop).
 
+    * adaptive stepping's landing circle grows only once the capture point
+      runs 2 cm beyond the nominal landing point (``capture_margin_m``
+      -0.02): this walk lands its feet up to 9 mm behind the capture point.
+
     The paper's gait parameters (r, poles) are kept.  It stands, walks its
     20 steps and stops, every landing within 5 mm of its footprint
     (docs/full_body.md).
@@ -127,7 +131,7 @@ def mighty_dynamic_walk_config() -> WalkConfig:
     return dataclasses.replace(
         base, steps=20, stride_m=0.07, sole_toe_m=0.04, sole_heel_m=0.035, sole_side_m=0.03,
         max_foot_lag_m=0.01, swing_height_m=0.015, swing_profile="box", foot_max_speed_mps=0.6,
-        foot_max_accel_mps2=3.0, land_on_circle=False, observer_bandwidth_radps=1.5,
+        foot_max_accel_mps2=3.0, land_on_circle=False, observer_bandwidth_radps=1.5, capture_margin_m=-0.02,
         full_body=dataclasses.replace(base.full_body, feedforward=True, momentum_compensation=True,
                                       contact_touchdown_theta=0.8, force_difference_gain_m_per_ns=3e-4,
                                       stance_feedback=True)).validate()

@@ -9,6 +9,7 @@ Drake's ``MultibodyPositionToGeometryPose`` poses mighty's geometry in a
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -48,12 +49,17 @@ def mighty_walk_config() -> WalkConfig:
     sole must stay reachable while the COM passes over the front foot.  The COM is lowered to 0.26 m (the paper's pendulum: 0.27 m)
     so that a 0.1 m stride keeps 0.1 rad of joint-limit margin, and the
     lifted foot is drawn along once it trails the COM by 0.08 m
-    (``max_foot_lag_m``).
+    (``max_foot_lag_m``).  The step bounds (``max_step_length_m``,
+    ``max_step_width_m``) are mighty's reach as the IK finds it
+    (:func:`mighty_stride_limit_m`, :func:`mighty_step_width_limit_m`).
     """
-    return WalkConfig(sole_toe_m=mighty.SOLE_TOE_M, sole_heel_m=mighty.SOLE_HEEL_M,
-                      sole_side_m=mighty.SOLE_HALF_WIDTH_M, foot_y_m=mighty.ANKLE_Y_M,
-                      inner_boundary_offset_m=2.0 * mighty.SOLE_HALF_WIDTH_M, stride_m=0.1, com_height_m=0.26,
-                      max_foot_lag_m=0.08).validate()
+    config = WalkConfig(sole_toe_m=mighty.SOLE_TOE_M, sole_heel_m=mighty.SOLE_HEEL_M,
+                        sole_side_m=mighty.SOLE_HALF_WIDTH_M, foot_y_m=mighty.ANKLE_Y_M,
+                        inner_boundary_offset_m=2.0 * mighty.SOLE_HALF_WIDTH_M, stride_m=0.1, com_height_m=0.26,
+                        max_foot_lag_m=0.08).validate()
+    # The step bounds of adaptive stepping (and of the capture bound): mighty's reach as the IK finds it.
+    return dataclasses.replace(config, max_step_length_m=round(mighty_stride_limit_m(config), 4),
+                               max_step_width_m=round(mighty_step_width_limit_m(config), 4)).validate()
 
 
 def ik_observer_for(config: WalkConfig, plant: MultibodyPlant | None = None, **tuning) -> IkObserver:
@@ -111,6 +117,56 @@ def _stride_limit(config: WalkConfig) -> float:
         else:
             bad = mid
     return good
+
+
+def _width_limit(config: WalkConfig) -> float:
+    ik = ik_observer_for(config, max_iterations=60, tolerance_m=1e-7)
+    h, y = config.com_height_m, config.foot_y_m
+    q = ik.initial_positions()
+
+    def reach(q, w):
+        # A sideways step: the feet w apart in y, the COM between them over the feet's x.
+        feet = [0.0, y, 0.0, 0.0, y - w, 0.0]
+        q, com_err, foot_err, ori_err = ik.solve(q, [0.0, y - 0.5 * w, h], feet)
+        return q, max(com_err, foot_err, ori_err * 0.05) < REACH_TOLERANCE_M
+
+    good, step = 2.0 * y, 0.005
+    q, ok = reach(q, good)
+    if not ok:
+        return good
+    while good < 1.0:
+        q_try, ok = reach(q, good + step)
+        if not ok:
+            break
+        q, good = q_try, good + step
+    bad = good + step
+    while bad - good > 1e-4:
+        mid = 0.5 * (good + bad)
+        q_try, ok = reach(q, mid)
+        if ok:
+            q, good = q_try, mid
+        else:
+            bad = mid
+    return good
+
+
+_WIDTH_LIMITS: dict = {}
+
+
+def mighty_step_width_limit_m(config: WalkConfig) -> float:
+    """The widest step (m, the feet's lateral distance) mighty's legs reach at the config's COM height.
+
+    Found with the IK as :func:`mighty_stride_limit_m` is: in double support
+    with the feet side by side and the COM between them at ``com_height_m``,
+    the torso upright and the soles flat, the largest lateral distance of the
+    soles that is reachable within the joint limits (0.1 mm).  Cached per
+    (COM height, foot y, URDF).
+    """
+    config.validate()
+    key = (float(config.com_height_m), float(config.foot_y_m), config.mighty_urdf)
+    if key not in _WIDTH_LIMITS:
+        _WIDTH_LIMITS[key] = _width_limit(config)
+    return _WIDTH_LIMITS[key]
 
 
 def mighty_stride_limit_m(config: WalkConfig) -> float:

@@ -36,7 +36,10 @@ class ModelSpec:
       ``recording.html``); ``model_errors`` (plant mass / COM height errors);
     * sweeps: ``trial_preset()`` (the trial's configuration),
       ``trial_duration_s``, ``sweep_directions``; ``pushed_mass_kg(config)``
-      (delta v = impulse / mass).
+      (delta v = impulse / mass); ``bound_sole(config)``: (toe, heel, left,
+      right) reach of the centre of pressure around the foot point (m) for
+      the capture bound (:mod:`~simreg_drake.core.capture`): the real sole,
+      which may be larger than the one the controller knows.
     """
 
     name: str
@@ -55,6 +58,8 @@ class ModelSpec:
     trial_duration_s: float = 8.0
     sweep_directions: int = 8
     pushed_mass_kg: Callable[[WalkConfig], float] = lambda c: c.mass_kg
+    bound_sole: Callable[[WalkConfig], tuple] = lambda c: (c.sole_toe_m, c.sole_heel_m, c.sole_side_m,
+                                                           c.sole_side_m)
 
     def check_controller(self, controller: str) -> str:
         if controller not in self.controllers:
@@ -134,6 +139,12 @@ def _run_dynamic(config, duration_s, *, meshcat=None, progress=None, realtime_ra
                                                   pushes=pushes, controller=controller)
 
 
+def _mighty_sole(config: WalkConfig) -> tuple:
+    """mighty's real sole (the contact's), larger than the one the full-body controller knows."""
+    from ..plants import mighty
+    return (mighty.SOLE_TOE_M, mighty.SOLE_HEEL_M, mighty.SOLE_HALF_WIDTH_M, mighty.SOLE_HALF_WIDTH_M)
+
+
 def _dynamic_trial_config() -> WalkConfig:
     """The full-body walk of four steps with its stop: the sweeps' trial."""
     return mighty_dynamic.mighty_dynamic_walk_config().with_overrides(steps=4)
@@ -153,7 +164,7 @@ MODELS: dict[str, ModelSpec] = {
         "the plant (writes recording.html with contact forces)", mighty_dynamic.mighty_dynamic_walk_config,
         mighty_replay.validate_mighty_config, _build_dynamic, _run_dynamic, _simulate_dynamic,
         default_duration_s=15.0, draws=True, trial_preset=_dynamic_trial_config, trial_duration_s=6.0,
-        sweep_directions=4),
+        sweep_directions=4, bound_sole=_mighty_sole),
 }
 """Every model, by ``--model`` name."""
 
