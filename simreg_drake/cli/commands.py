@@ -151,7 +151,7 @@ def _sweep_setup(args):
 
 def cmd_push_sweep(args) -> int:
     from ..experiments.executors import open_executor
-    from ..experiments.push_sweep import frontier_ratios, push_sweep, write_frontier_csv
+    from ..experiments.push_sweep import frontier_ratios, frontier_summary, push_sweep, write_frontier_csv
     from ..viz.figures import save_frontier
     spec, cfg, controllers, out = _sweep_setup(args)
     phases = [p.strip() for p in args.phases.split(",") if p.strip()]
@@ -164,17 +164,20 @@ def cmd_push_sweep(args) -> int:
     no_step = cfg.omega * cfg.sole_toe_m
     try:
         write_frontier_csv(rows, out / "frontier.csv")
+        mass = spec.pushed_mass_kg(cfg)
         save_frontier(rows, out / "frontier.png", title=f"Push-recovery frontier, --model {spec.name}",
-                      no_step_limit_mps=no_step)
+                      no_step_limit_mps=no_step,
+                      bound_mps={r["direction_deg"]: r["bound_inf_ns"] / mass for r in rows})
         summary = {"model": spec.name, "controllers": controllers, "wall_time_s": wall, "jobs": args.jobs,
                    "dask": args.dask, "tolerance_ns": args.tolerance, "max_impulse_ns": args.max_impulse,
-                   "no_step_limit_forward_mps": no_step, "ratios": frontier_ratios(rows)}
+                   "no_step_limit_forward_mps": no_step, **frontier_summary(rows), "ratios": frontier_ratios(rows)}
         write_summary_json(summary, out / "summary.json")
     except OSError as e:
         raise SimregError(f"--out: cannot write the results into {out}: {e.strerror or e}") from None
     for r in rows:
         print(f"{r['controller']:12s} {r['direction_deg']:6.1f} deg {r['phase']:7s} {r['max_impulse_ns']:7.3f} N s "
-              f"{r['max_delta_v_mps']:6.3f} m/s{'  (at the bound)' if r['at_bound'] else ''}")
+              f"{r['max_delta_v_mps']:6.3f} m/s {100 * r['bound_fraction']:5.1f} % of the bound"
+              f"{'  (at --max-impulse)' if r['at_bound'] else ''}")
     print(f"wrote {out}/frontier.csv, {out}/frontier.png, {out}/summary.json ({wall:.1f} s)", file=sys.stderr)
     return 0
 

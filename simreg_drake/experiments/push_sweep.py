@@ -7,6 +7,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..config import WalkConfig
+from ..core.capture import directional_impulse_bounds
 from ..core.push import Push
 from ..errors import ConfigError, SimregError
 from ..sim.outputs import atomic_write
@@ -47,6 +48,25 @@ def push_phase_times(events, config: WalkConfig, step: int = SWEEP_STEP) -> dict
     return {p: round(t / T) * T for p, t in times.items()}
 
 
+BOUND_STEPS = (0, 1, 2, math.inf)
+"""Step counts of the capture bound reported with each cell (:func:`capture_bounds`)."""
+
+
+def capture_bounds(config: WalkConfig, direction_deg: float, *, mass_kg: float, sole) -> dict:
+    """The largest impulse (N s) of a :data:`PUSH_DURATION_S` push recoverable along ``direction_deg`` with
+    0, 1, 2 and infinitely many steps (:func:`~simreg_drake.core.capture.directional_impulse_bounds`).
+
+    The pendulum of ``mass_kg`` at the config's COM height, standing at rest,
+    the centre of pressure reaching ``sole`` (toe, heel, left, right; m),
+    steps within the config's step bounds (``max_step_length_m``,
+    ``max_step_width_m``) and no faster than ``min_swing_s``: the ideal
+    reaction, which no controller of this model can beat.
+    """
+    b = config.step_bounds
+    return directional_impulse_bounds(mass_kg, config.omega, tuple(sole), b.half_extents(), b.min_swing_s,
+                                      direction_deg, PUSH_DURATION_S, BOUND_STEPS)
+
+
 @dataclass
 class FrontierCell:
     controller: str
@@ -73,7 +93,10 @@ def push_sweep(model: str, controllers, executor, *, config: WalkConfig | None =
     ``max_impulse_ns`` is reported there with ``at_bound``.  All cells
     advance together, each round's trials in parallel on ``executor``.
     Returns rows ``controller, direction_deg, phase, t_s, max_impulse_ns,
-    max_delta_v_mps, at_bound, trials``.
+    max_delta_v_mps, at_bound, trials`` and the direction's capture bound
+    (:func:`capture_bounds`): ``bound_0_ns``, ``bound_1_ns``, ``bound_2_ns``,
+    ``bound_inf_ns`` and ``bound_fraction`` (``max_impulse_ns`` over
+    ``bound_inf_ns``).
     """
     spec = sweep_spec(model)
     config = (config or spec.trial_preset()).validate()
@@ -126,13 +149,22 @@ def push_sweep(model: str, controllers, executor, *, config: WalkConfig | None =
         if progress is not None:
             progress(f"push-sweep: bisection round {r + 1}/{rounds}, {len(open_cells)} trials, "
                      f"{time.perf_counter() - start:.1f} s")
-    return [{"controller": c.controller, "direction_deg": c.direction_deg, "phase": c.phase, "t_s": c.t_s,
-             "max_impulse_ns": c.lo, "max_delta_v_mps": c.lo / mass, "at_bound": c.at_bound, "trials": c.trials}
-            for c in cells]
+    sole = spec.bound_sole(config)
+    bounds = {d: capture_bounds(config, d, mass_kg=mass, sole=sole) for d in dict.fromkeys(c.direction_deg
+                                                                                           for c in cells)}
+    rows = []
+    for c in cells:
+        b = bounds[c.direction_deg]
+        rows.append({"controller": c.controller, "direction_deg": c.direction_deg, "phase": c.phase, "t_s": c.t_s,
+                     "max_impulse_ns": c.lo, "max_delta_v_mps": c.lo / mass, "at_bound": c.at_bound,
+                     "trials": c.trials, "bound_0_ns": b[0], "bound_1_ns": b[1], "bound_2_ns": b[2],
+                     "bound_inf_ns": b[math.inf], "bound_fraction": c.lo / b[math.inf]})
+    return rows
 
 
 FRONTIER_COLUMNS = ("controller", "direction_deg", "phase", "max_impulse_ns", "max_delta_v_mps", "t_s",
-                    "at_bound", "trials")
+                    "at_bound", "trials", "bound_0_ns", "bound_1_ns", "bound_2_ns", "bound_inf_ns",
+                    "bound_fraction")
 
 
 def write_frontier_csv(rows, path: Path) -> None:
@@ -141,18 +173,39 @@ def write_frontier_csv(rows, path: Path) -> None:
         w.writerow(FRONTIER_COLUMNS)
         for r in rows:
             w.writerow([r["controller"], f"{r['direction_deg']:g}", r["phase"], f"{r['max_impulse_ns']:.4f}",
-                        f"{r['max_delta_v_mps']:.5f}", f"{r['t_s']:.4f}", int(r["at_bound"]), r["trials"]])
+                        f"{r['max_delta_v_mps']:.5f}", f"{r['t_s']:.4f}", int(r["at_bound"]), r["trials"],
+                        *(f"{r[k]:.4f}" for k in ("bound_0_ns", "bound_1_ns", "bound_2_ns", "bound_inf_ns")),
+                        f"{r['bound_fraction']:.4f}"])
     atomic_write(Path(path), write)
 
 
 def frontier_ratios(rows) -> list[dict]:
-    """Per direction and phase: simreg's and zmp-preview's impulse and their ratio (inf when the baseline's is 0)."""
-    by = {(r["controller"], r["direction_deg"], r["phase"]): r["max_impulse_ns"] for r in rows}
+    """Per direction and phase: simreg's and zmp-preview's impulse, their ratio (inf when the baseline's is
+    0) and each one's fraction of the infinite-step capture bound."""
+    by = {(r["controller"], r["direction_deg"], r["phase"]): r for r in rows}
     out = []
-    for (c, d, p), v in by.items():
+    for (c, d, p), r in by.items():
         if c != "simreg" or ("zmp-preview", d, p) not in by:
             continue
-        b = by[("zmp-preview", d, p)]
+        v, b = r["max_impulse_ns"], by[("zmp-preview", d, p)]["max_impulse_ns"]
         out.append({"direction_deg": d, "phase": p, "simreg_ns": v, "zmp_preview_ns": b,
-                    "ratio": v / b if b > 0 else math.inf})
+                    "ratio": v / b if b > 0 else math.inf, "bound_inf_ns": r["bound_inf_ns"],
+                    "simreg_bound_fraction": r["bound_fraction"],
+                    "zmp_preview_bound_fraction": by[("zmp-preview", d, p)]["bound_fraction"]})
+    return out
+
+
+def frontier_summary(rows) -> dict:
+    """The sweep's figures: per controller the median fraction of the bound; with both controllers the
+    cells where simreg is at or above the baseline and the median ratio."""
+    import statistics
+    out = {}
+    for c in dict.fromkeys(r["controller"] for r in rows):
+        fr = [r["bound_fraction"] for r in rows if r["controller"] == c]
+        out[f"{c}_median_bound_fraction"] = statistics.median(fr) if fr else math.nan
+    ratios = frontier_ratios(rows)
+    if ratios:
+        out["cells"] = len(ratios)
+        out["simreg_at_or_above"] = sum(r["simreg_ns"] >= r["zmp_preview_ns"] for r in ratios)
+        out["median_ratio"] = statistics.median(r["ratio"] for r in ratios)
     return out

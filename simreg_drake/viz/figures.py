@@ -67,12 +67,14 @@ def _push_arrow(ax, r, push, axis: int) -> None:
             fontsize=7, va="bottom" if dy >= 0 else "top")
 
 
-def save_frontier(rows, path: Path, title: str = "Push-recovery frontier", no_step_limit_mps=None) -> None:
+def save_frontier(rows, path: Path, title: str = "Push-recovery frontier", no_step_limit_mps=None,
+                  bound_mps=None) -> None:
     """Polar plot of a push-sweep frontier: per phase, the largest recovered COM velocity change (m/s)
     against the push direction (deg from +x forward toward +y left), one curve per controller.
 
     ``rows`` are dicts with ``controller``, ``phase``, ``direction_deg``, ``max_delta_v_mps``;
-    ``no_step_limit_mps`` (optional) is drawn as a dashed circle.
+    ``no_step_limit_mps`` (optional) is drawn as a dashed circle; ``bound_mps`` (optional, direction
+    (deg) -> m/s) as a dotted grey curve: the infinite-step capture bound.
     """
     import numpy as np
     phases = list(dict.fromkeys(r["phase"] for r in rows))
@@ -80,7 +82,8 @@ def save_frontier(rows, path: Path, title: str = "Push-recovery frontier", no_st
     colours = {"simreg": "tab:blue", "zmp-preview": "tab:red"}
     fig, axes = plt.subplots(1, max(1, len(phases)), subplot_kw={"projection": "polar"},
                              figsize=(4.2 * max(1, len(phases)), 4.6), squeeze=False)
-    top = max([float(r["max_delta_v_mps"]) for r in rows] + [no_step_limit_mps or 0.0, 1e-3])
+    top = max([float(r["max_delta_v_mps"]) for r in rows] + [no_step_limit_mps or 0.0, 1e-3]
+              + list((bound_mps or {}).values()))
     for ax, phase in zip(axes[0], phases):
         for c in controllers:
             sel = sorted((r for r in rows if r["phase"] == phase and r["controller"] == c),
@@ -93,6 +96,10 @@ def save_frontier(rows, path: Path, title: str = "Push-recovery frontier", no_st
         if no_step_limit_mps:
             th = np.linspace(0, 2 * np.pi, 100)
             ax.plot(th, np.full_like(th, no_step_limit_mps), "k--", lw=0.8, label="omega x toe")
+        if bound_mps:
+            ds = sorted(bound_mps)
+            ax.plot(np.radians(ds + ds[:1]), [bound_mps[d] for d in ds + ds[:1]], ":", color="grey", lw=1.2,
+                    label="capture bound (inf. steps)")
         ax.set_ylim(0, 1.1 * top)
         ax.set_title(phase, fontsize=10)
     axes[0][0].legend(loc="lower left", bbox_to_anchor=(-0.25, -0.2), fontsize=8)
