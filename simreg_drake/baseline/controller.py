@@ -42,10 +42,13 @@ def add_zmp_preview_controller(builder: DiagramBuilder, config: WalkConfig, sche
     planned over ``horizon_s`` s), ``zmp_saturator`` (the command moved into
     the scheduled support) and ``ip_observer`` (driven by the desired ZMP,
     plus ``observer_zmp_offset_port`` through an Adder ``observer_zmp`` if
-    given).  ``config`` is a validated configuration.  Returns them by name.
+    given).  ``config`` is a validated configuration; the schedule's steps
+    must lie within its step bounds (the same legs as the simulated
+    regulator's: SimregError otherwise).  Returns them by name.
     """
     s = {}
     c = config
+    schedule.check_step_bounds(c.step_bounds)
     gait = s["scheduled_gait"] = builder.AddNamedSystem("scheduled_gait", ScheduledGait(
         schedule, swing_height_m=c.swing_height_m, profile=c.swing_profile, period_s=c.control_period_s))
     preview = s["zmp_preview"] = builder.AddNamedSystem("zmp_preview", ZmpPreviewController(

@@ -18,6 +18,7 @@ from pydrake.systems.framework import BasicVector, LeafSystem
 from ..core.gait import (DOUBLE, FOOT_NAMES, LEFT, RIGHT, SETTLED, SINGLE, SUPPORT_SIZE,
                          WALKING, GaitState)
 from ..core.polygon import Sole
+from ..core.stepping import StepBounds
 from ..core.swing import swing_height_function
 from ..errors import SimregError
 
@@ -85,6 +86,25 @@ class FootstepSchedule:
     def end_s(self) -> float:
         """Time of the last touchdown (0 with no step)."""
         return self.steps[-1].touchdown_s if self.steps else 0.0
+
+    def check_step_bounds(self, bounds: StepBounds) -> "FootstepSchedule":
+        """Raises SimregError naming the first step outside the legs' ``bounds`` (a
+        :class:`~simreg_drake.core.stepping.StepBounds`: landing within ``max_length_m`` along x and
+        ``max_width_m`` across from the pivot foot, a swing of at least ``min_swing_s``); returns self."""
+        b = StepBounds(*bounds)
+        feet = [tuple(self.left_xy), tuple(self.right_xy)]
+        for i, step in enumerate(self.steps, 1):
+            px, py = feet[1 - step.foot]
+            dx, dy = step.to_xy[0] - px, step.to_xy[1] - py
+            swing = step.touchdown_s - step.liftoff_s
+            if abs(dx) > b.max_length_m + 1e-9 or abs(dy) > b.max_width_m + 1e-9 or swing < b.min_swing_s - 1e-9:
+                raise SimregError(
+                    f"footstep schedule: step {i} ({FOOT_NAMES[step.foot]} foot, t = {step.liftoff_s:g} - "
+                    f"{step.touchdown_s:g} s) lands {dx:+.3f} m along, {dy:+.3f} m across the pivot after a "
+                    f"{swing:.3f} s swing, outside the step bounds ({b.max_length_m} m, {b.max_width_m} m, "
+                    f"{b.min_swing_s} s)")
+            feet[step.foot] = tuple(step.to_xy)
+        return self
 
     def double_support_s(self) -> float:
         """Mean duration (s) of the double supports between steps (0.2 s with fewer than two steps)."""

@@ -9,6 +9,12 @@ optimal feedback policy comdd = K (x - x_f) + u0(t) evaluated on the
 measured COM every control tick.  The COM acceleration is realised as the
 ZMP x_Z = x - comdd / omega^2, which the project's ZmpSaturator then moves
 into the real support polygon of the scheduled feet.
+
+Re-planning from the measured COM state at each scheduled touchdown (the
+stronger-looking variant) gives the same controller: for this linear
+system the optimal policy depends on the ZMP reference and the weights,
+not on the plan's initial state (measured: the same COM acceleration to
+the last bit at any time and state; docs/push_recovery.md).
 """
 
 import numpy as np
@@ -22,8 +28,9 @@ from .schedule import FootstepSchedule, zmp_reference_knots
 
 DEFAULT_ZMP_WEIGHT = 1.0
 """Q_y of ZmpPlanner's cost (1/m^2): weight of the ZMP tracking error."""
-DEFAULT_COMDD_WEIGHT = 1e-4
-"""R of ZmpPlanner's cost (s^4/m^2): weight of the COM acceleration (docs/push_recovery.md gives the choice)."""
+DEFAULT_COMDD_WEIGHT = 1e-5
+"""R of ZmpPlanner's cost (s^4/m^2): weight of the COM acceleration (docs/push_recovery.md gives the choice:
+1e-6 and 1e-5 tie for the most robust, 1e-4 is within a bisection step, 1e-3 weaker)."""
 
 
 def plan_zmp_preview(schedule: FootstepSchedule, horizon_s: float, *, com_height_m: float, gravity_mps2: float,
