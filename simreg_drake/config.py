@@ -291,7 +291,7 @@ class WalkConfig:
         if not self.adapts_steps:
             return None
         return AdaptiveStepping(self.step_bounds, self.omega, self.capture_margin_m, self.recovery_margin_m,
-                                self.inner_boundary_offset_m, self.sole_side_m)
+                                self.inner_boundary_offset_m, self.sole_side_m, 2.0 * self.foot_y_m)
 
     def validate(self) -> "WalkConfig":
         """Raises ConfigError naming the first field out of its range."""

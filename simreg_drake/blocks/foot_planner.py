@@ -2,7 +2,7 @@
 
 from pydrake.systems.framework import LeafSystem
 
-from ..core.foot_location import (FootLocationParams, kicking_foot_target, self_collision_transform,
+from ..core.foot_location import (FootLocationParams, iota, kicking_foot_target, self_collision_transform,
                                   within_landing_circle)
 from ..core.gait import GAIT_STATE_SIZE, LEFT, GaitState
 from ..core.stepping import (AdaptiveStepping, capture_point, clamp_to_step_bounds, predicted_capture_point,
@@ -85,6 +85,10 @@ class FootPlanner(LeafSystem):
                     sign = 1.0 if k == LEFT else -1.0
                     y = self_collision_transform(y, py + sign * a.inner_boundary_offset_m, self._params.a_m2, sign)
                 else:
+                    if iota(cy, sy, dy) >= 0.0:
+                        # No lateral step asked: the walk's stance width from the pivot (in the undisturbed
+                        # walk the foot's own y), so that a step after a recovery step restores the stance.
+                        y = py + (a.stance_width_m if k == LEFT else -a.stance_width_m)
                     grown = g.radius - landing_radius(px, g.kick0_x, self._stride)
                     if grown > 0.0:
                         x, y = shifted_target(x, y, grown)

@@ -57,7 +57,9 @@ class AdaptiveStepping(NamedTuple):
     the simulated ZMP goes before a recovery step is taken in double
     support; ``inner_boundary_offset_m``: eq. (8)'s y-bar from the pivot
     (a landing foot never comes closer laterally); ``side_m``: the sole's
-    half width.
+    half width; ``stance_width_m``: the lateral distance of the feet in the
+    initial stance, where a walk's step holds its lateral target while
+    eq. (6) asks for no lateral step.
     """
 
     bounds: StepBounds
@@ -66,6 +68,7 @@ class AdaptiveStepping(NamedTuple):
     recovery_margin_m: float
     inner_boundary_offset_m: float
     side_m: float
+    stance_width_m: float = 0.09
 
     @property
     def cover_margin_m(self) -> float:
