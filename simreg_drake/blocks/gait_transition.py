@@ -129,6 +129,11 @@ class GaitTransition(LeafSystem):
         self.transition_cache = self.DeclareCacheEntry(
             "transition", ValueProducer(allocate=lambda: AbstractValue.Make(_STAY), calc=self._calc_transition),
             prerequisites_of_calc=xd | feet | inputs | {self.time_ticket()})
+        # The support polygon's edges change a dozen times a walk: this cache entry holds (support, edges)
+        # and rebuilds the hull only when the support differs (as the ZMP saturator's does).
+        self.support_edges_cache = self.DeclareCacheEntry(
+            "support_edges", ValueProducer(allocate=lambda: AbstractValue.Make((None, ())),
+                                           calc=self._calc_support_edges), prerequisites_of_calc=xd)
         self.gait_state_output = self.DeclareStateOutputPort("gait_state", self._state_index)
         self.reference_com_output = self.DeclareVectorOutputPort(
             "reference_com", 2, self._calc_reference_com, prerequisites_of_calc=xd | feet)
@@ -167,6 +172,11 @@ class GaitTransition(LeafSystem):
         x, y, vx, vy = self.com_state_input.Eval(context).tolist()
         w = self._adaptive.omega
         return capture_point(x, vx, w), capture_point(y, vy, w)
+
+    def _calc_support_edges(self, context, value):
+        support = tuple(self._state(context).support())
+        if value.get_value()[0] != support:
+            value.set_value((support, polygon_edges(support_region(support, *self._sole))))
 
     # ------------------------------------------------------------- transition
     def _calc_transition(self, context, value):
@@ -255,7 +265,7 @@ class GaitTransition(LeafSystem):
         """
         a = self._adaptive
         zx, zy = self.simulated_zmp_input.Eval(context).tolist()
-        edges = polygon_edges(support_region(g.support(), *self._sole))
+        edges = self.support_edges_cache.Eval(context)[1]
         nx, ny = project_edges(edges, zx, zy)
         if math.hypot(zx - nx, zy - ny) <= a.recovery_margin_m:
             return None
