@@ -84,7 +84,8 @@ def wilson_interval(k: int, n: int, z: float = 1.959963984540054) -> tuple[float
 
 TRIAL_COLUMNS = ("trial", "controller", "t_s", "impulse_ns", "direction_deg", "fx_n", "fy_n", "duration_s",
                  "plant_mass_kg", "plant_com_height_m", "survived", "fell", "nan", "final_speed_mps",
-                 "final_com_in_support", "steps", "max_com_zmp_distance_m", "error", "wall_time_s")
+                 "final_com_in_support", "steps", "max_com_zmp_distance_m", "error", "wall_time_s",
+                 "recovery_steps")
 
 
 def trial_rows(specs, outcomes):
@@ -99,7 +100,7 @@ def trial_rows(specs, outcomes):
                "survived": int(o.survived), "fell": int(o.fell), "nan": int(o.nan),
                "final_speed_mps": o.final_speed_mps, "final_com_in_support": int(o.final_com_in_support),
                "steps": o.steps, "max_com_zmp_distance_m": o.max_com_zmp_distance_m, "error": o.error,
-               "wall_time_s": o.wall_time_s}
+               "wall_time_s": o.wall_time_s, "recovery_steps": o.recovery_steps}
 
 
 def write_trials_csv(specs, outcomes, path: Path) -> None:

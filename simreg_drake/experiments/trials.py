@@ -108,6 +108,8 @@ class TrialOutcome:
     wall_time_s: float
     error: str = ""
     tag: tuple = ()
+    recovery_steps: int = 0
+    """Adaptive stepping's recovery touchdowns (not counted in ``steps``)."""
 
 
 def classify(result: WalkResult, duration_s: float, tag: tuple = (), wall_time_s: float = 0.0) -> TrialOutcome:
@@ -127,9 +129,9 @@ def classify(result: WalkResult, duration_s: float, tag: tuple = (), wall_time_s
     fell = bool(result.fell or nan)
     ended = result.sim_time >= duration_s - 1e-9
     survived = bool(not fell and ended and speed < REST_SPEED_MPS and inside)
-    steps = int(round(GaitState(*result.gait_state[-1].tolist()).steps_done))
-    return TrialOutcome(survived, fell, bool(nan), speed, inside, steps, max_dist, float(result.sim_time),
-                        wall_time_s, "", tag)
+    g = GaitState(*result.gait_state[-1].tolist())
+    return TrialOutcome(survived, fell, bool(nan), speed, inside, int(round(g.steps_done)), max_dist,
+                        float(result.sim_time), wall_time_s, "", tag, int(round(g.recovery_steps)))
 
 
 _WORKER = threading.local()  # per worker thread: built diagrams and nominal runs

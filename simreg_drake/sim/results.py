@@ -105,6 +105,8 @@ class WalkResult:
         return {
             "steps": steps,
             "steps_commanded": self.config.steps,
+            "recovery_steps": int(round(self.gait(-1).recovery_steps)),
+            "adaptive_stepping": bool(self.config.adapts_steps),
             "stride_m": self.config.stride_m,
             "reading": self.config.reading,
             "fell": bool(self.fell),
