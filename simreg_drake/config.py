@@ -214,7 +214,7 @@ class WalkConfig:
     outside the double support; eq. (6)'s lateral ratio is then
     ``adaptive_lambda_y``.  Without effect under ``reading: literal`` (the
     paper as printed)."""
-    capture_margin_m: float = 0.02
+    capture_margin_m: float = 0.015
     """Adaptive stepping: a walk's step lands at least this far (m) beyond the COM's capture point, and a
     recovery step once the support holds the capture point this far inside (at least 0).  Negative: the
     landing circle grows only once the capture point is that far beyond the nominal landing point (the
