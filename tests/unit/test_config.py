@@ -10,6 +10,7 @@ from simreg_drake.config import (FullBodyConfig, WalkConfig, did_you_mean, dump_
                                  load_config_text)
 from simreg_drake.core.foot_location import FootLocationParams
 from simreg_drake.core.polygon import Sole
+from simreg_drake.core.stepping import AdaptiveStepping, StepBounds
 from simreg_drake.errors import (ConfigError, IkUnreachableWarning, ModelFilesNotFoundError, SimregError,
                                  StandingPoseError)
 
@@ -40,13 +41,22 @@ def test_defaults_are_section_iv(default_config):
 
 
 def test_derived_values(default_config):
-    """omega, omega2, sole, initial_feet and foot_location follow from the fields."""
+    """omega, omega2, sole, initial_feet, foot_location, step_bounds and adaptive follow from the fields."""
     c = default_config
     assert c.omega2 == pytest.approx(9.8 / 0.27)
     assert c.omega == pytest.approx(math.sqrt(9.8 / 0.27))
     assert c.sole == Sole(0.055, 0.04, 0.035)
     assert c.initial_feet == ((0.0, 0.045), (0.0, -0.045))
-    assert c.foot_location == FootLocationParams(2.0, 3.0, 0.001, 0.07, 0.0)
+    assert c.step_bounds == StepBounds(c.max_step_length_m, c.max_step_width_m, c.min_swing_s)
+    # Adaptive stepping acts by default (reading modified): eq. (6)'s lateral ratio is adaptive_lambda_y.
+    assert c.adapts_steps and c.adaptive_lambda_y != c.lambda_y
+    assert c.foot_location == FootLocationParams(2.0, c.adaptive_lambda_y, 0.001, 0.07, 0.0)
+    assert c.adaptive == AdaptiveStepping(c.step_bounds, c.omega, c.capture_margin_m, c.recovery_margin_m,
+                                          c.inner_boundary_offset_m, c.sole_side_m, 2.0 * c.foot_y_m)
+    # Switched off, or under the literal reading, the paper's lambda_y and no adaptive stepping.
+    for off in (WalkConfig(adaptive_stepping=False).validate(), WalkConfig(reading="literal").validate()):
+        assert not off.adapts_steps and off.adaptive is None
+        assert off.foot_location == FootLocationParams(2.0, 3.0, 0.001, 0.07, 0.0)
 
 
 def test_new_fields_default_to_the_paper(default_config):

@@ -115,9 +115,9 @@ def test_zmp_reference_through_the_soles():
 
 
 def test_scheduled_gait_ports_and_feedthrough():
-    """ScheduledGait: no input; outputs gait_state (13), support (6), foot_targets (4), foot_positions (6)."""
+    """ScheduledGait: no input; outputs gait_state (17), support (6), foot_targets (4), foot_positions (6)."""
     g = make_gait(SCHEDULE)
-    assert ports(g) == ([], [("gait_state", 13), ("support", 6), ("foot_targets", 4), ("foot_positions", 6)])
+    assert ports(g) == ([], [("gait_state", 17), ("support", 6), ("foot_targets", 4), ("foot_positions", 6)])
     assert feedthrough(g) == {}
     assert g.schedule is SCHEDULE
     with pytest.raises(ConfigError, match="^swing_profile"):

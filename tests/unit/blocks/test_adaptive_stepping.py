@@ -24,7 +24,7 @@ def context_with(system, state: GaitState, *, t=0.0, com=(0.0, 0.0, 0.0, 0.0), d
                  simulated=None, feet=None):
     ctx = system.CreateDefaultContext()
     ctx.SetTime(t)
-    gt.set_gait_state(ctx, state)
+    system.set_gait_state(ctx, state)
     system.com_state_input.FixValue(ctx, list(com))
     system.desired_zmp_input.FixValue(ctx, list(desired))
     system.simulated_zmp_input.FixValue(ctx, list(desired if simulated is None else simulated))
@@ -101,8 +101,7 @@ def double(**kw) -> GaitState:
 
 
 def test_recovery_step_by_the_foot_on_the_push_side():
-    """The simulated ZMP and the capture point far right: the right foot steps (the left would cross), at once,
-    the desired ZMP transferred into the left sole and the simulated ZMP reset to it."""
+    """ZMP and capture point far right: the right foot steps at once, the simulated ZMP reset into the left sole."""
     system = gait()
     com = (0.2, -0.03, 0.5, -0.6)  # capture point (0.28, -0.13): beyond the right sole
     ctx = context_with(system, double(), t=1.0, com=com, desired=(0.25, -0.08), simulated=(0.3, -0.2))

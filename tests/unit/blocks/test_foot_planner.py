@@ -14,10 +14,25 @@ from simreg_drake.core.gait import DOUBLE, LEFT, RIGHT, SETTLED, SINGLE, STOPPIN
 from tests.helpers.systems import feedthrough, fix, ports, simulate_open_loop
 
 FAST = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-CFG = WalkConfig().validate()
+# Eq. (6)-(8) as printed: adaptive stepping off, so eq. (6)'s lateral ratio is lambda_y.
+CFG = WalkConfig(adaptive_stepping=False).validate()
+# The defaults: adaptive stepping on (reading modified), eq. (6)'s lateral ratio adaptive_lambda_y.
+ADAPTIVE_CFG = WalkConfig().validate()
 FY = CFG.foot_y_m
 FEET0 = [0.0, FY, 0.0, -FY]
-PLANNER = FootPlanner(CFG.foot_location)
+
+
+def factory_planner(c):
+    """The FootPlanner of a config, as the controller factory builds it."""
+    return FootPlanner(c.foot_location, land_on_circle=c.land_on_circle, adaptive=c.adaptive, stride_m=c.stride_m,
+                       lead_s=2.0 * c.filter_tau_s)
+
+
+PLANNER = factory_planner(CFG)
+ADAPTIVE_PLANNER = factory_planner(ADAPTIVE_CFG)
+# Eq. (6)-(8)'s cases hold in both variants (a step asked on the axis, within the step bounds, no grown circle).
+BOTH_VARIANTS = pytest.mark.parametrize("planner, lambda_y", [
+    (PLANNER, CFG.lambda_y), (ADAPTIVE_PLANNER, ADAPTIVE_CFG.adaptive_lambda_y)], ids=["paper", "adaptive"])
 
 
 def gait(phase=DOUBLE, pivot=LEFT, left=(0.0, FY), right=(0.0, -FY), kick0=(0.0, 0.0), radius=0.0, steps=0,
@@ -46,11 +61,12 @@ def _eq8(y_prime, y_bar, a, sign):
 
 
 def test_planner_ports_and_feedthrough():
-    """FootPlanner: five inputs -> foot_targets(4), with feedthrough from every input."""
-    assert ports(PLANNER) == (
-        [("com_state", 4), ("simulated_zmp", 2), ("desired_zmp", 2), ("gait_state", 13),
-         ("filtered_foot_positions", 4)], [("foot_targets", 4)])
-    assert all(feedthrough(PLANNER).values())
+    """FootPlanner: five inputs (gait_state 17) -> foot_targets(4), with feedthrough from every input."""
+    for planner in (PLANNER, ADAPTIVE_PLANNER):
+        assert ports(planner) == (
+            [("com_state", 4), ("simulated_zmp", 2), ("desired_zmp", 2), ("gait_state", 17),
+             ("filtered_foot_positions", 4)], [("foot_targets", 4)])
+        assert all(feedthrough(planner).values())
 
 
 def test_planner_double_support_holds_standing_feet():
@@ -60,14 +76,15 @@ def test_planner_double_support_holds_standing_feet():
     np.testing.assert_array_equal(out, [0.3, FY, 0.0, -FY])
 
 
-def test_planner_iota_negative_both_axes_right_leg():
-    """iota < 0: x target = lambda_x x~_Z + (1 - lambda_x) x_S; y from eq. (6) then eq. (8), sign -1."""
+@BOTH_VARIANTS
+def test_planner_iota_negative_both_axes_right_leg(planner, lambda_y):
+    """iota < 0: x target = lambda_x x~_Z + (1 - lambda_x) x_S; y from eq. (6) (the variant's ratio) then eq. (8)."""
     com, zs, zd = (0.1, 0.0, 0.3, 0.0), (0.2, -0.02), (0.055, 0.01)
-    out = plan(single_right_swing(), com=com, zs=zs, zd=zd, feet=[0.0, FY, 0.05, -FY])
+    out = plan(single_right_swing(), com=com, zs=zs, zd=zd, feet=[0.0, FY, 0.05, -FY], planner=planner)
     assert (com[0] - zs[0]) * (com[0] - zd[0]) < 0 and (com[1] - zs[1]) * (com[1] - zd[1]) < 0
     x = CFG.lambda_x * zs[0] + (1 - CFG.lambda_x) * 0.0
     y_bar = FY - CFG.inner_boundary_offset_m
-    y = _eq8(CFG.lambda_y * zs[1] + (1 - CFG.lambda_y) * FY, y_bar, CFG.a_m2, -1.0)
+    y = _eq8(lambda_y * zs[1] + (1 - lambda_y) * FY, y_bar, CFG.a_m2, -1.0)
     np.testing.assert_allclose(out, [0.0, FY, x, y], rtol=1e-12)
     assert out[3] < y_bar
 
@@ -81,7 +98,7 @@ def test_planner_iota_nonnegative_holds_current_position():
 
 
 def test_planner_iota_per_axis():
-    """Each axis follows its own iota: x jumps while y holds, and the other way round."""
+    """Paper variant: each axis follows its own iota: x jumps while y holds, and the other way round."""
     g = single_right_swing()
     feet = [0.0, FY, 0.05, -0.05]
     out = plan(g, com=(0.1, 0.0, 0, 0), zs=(0.2, 0.02), zd=(0.055, 0.01), feet=feet)  # x: iota < 0, y: > 0
@@ -91,22 +108,35 @@ def test_planner_iota_per_axis():
     np.testing.assert_allclose(out[2:], [0.05, y], rtol=1e-12)
 
 
-def test_planner_eq8_keeps_right_kicking_foot_outside_ybar():
+def test_planner_adaptive_no_lateral_step_holds_the_stance_width():
+    """Adaptive variant: with iota_y >= 0 the lateral target is the stance width from the pivot, not the held y."""
+    g = single_right_swing()
+    feet = [0.0, FY, 0.05, -0.05]
+    out = plan(g, com=(0.1, 0.0, 0, 0), zs=(0.2, 0.02), zd=(0.055, 0.01), feet=feet, planner=ADAPTIVE_PLANNER)
+    stance = 2.0 * ADAPTIVE_CFG.foot_y_m
+    np.testing.assert_allclose(out[2:], [ADAPTIVE_CFG.lambda_x * 0.2, FY - stance], rtol=1e-12)
+    assert out[3] != feet[3]  # the paper's planner holds it (test_planner_iota_per_axis)
+
+
+@BOTH_VARIANTS
+def test_planner_eq8_keeps_right_kicking_foot_outside_ybar(planner, lambda_y):
     """A lateral target across y-bar (toward the pivot) is pulled back below y-bar for the right leg."""
     out = plan(single_right_swing(), com=(0.0, 0.02, 0, 0), zs=(0.0, 0.03), zd=(0.0, 0.01),
-               feet=[0.0, FY, 0.0, -FY])
-    y_prime = CFG.lambda_y * 0.03 + (1 - CFG.lambda_y) * FY
+               feet=[0.0, FY, 0.0, -FY], planner=planner)
+    y_prime = lambda_y * 0.03 + (1 - lambda_y) * FY
     y_bar = FY - CFG.inner_boundary_offset_m
     assert y_prime > y_bar  # eq. (6) alone would cross the inner boundary
     assert out[3] == pytest.approx(_eq8(y_prime, y_bar, CFG.a_m2, -1.0), rel=1e-12)
     assert out[3] < y_bar
 
 
-def test_planner_eq8_keeps_left_kicking_foot_outside_ybar():
+@BOTH_VARIANTS
+def test_planner_eq8_keeps_left_kicking_foot_outside_ybar(planner, lambda_y):
     """Left kicking foot (pivot right): eq. (8) with sign +1 keeps the target above y-bar."""
     g = gait(phase=SINGLE, pivot=RIGHT, right=(0.3, -FY), kick0=(0.0, FY), radius=0.6, steps=1, ref=(0.57, -FY))
-    out = plan(g, com=(0.0, -0.02, 0, 0), zs=(0.0, -0.03), zd=(0.0, -0.01), feet=[0.1, FY, 0.3, -FY])
-    y_prime = CFG.lambda_y * -0.03 + (1 - CFG.lambda_y) * -FY
+    out = plan(g, com=(0.0, -0.02, 0, 0), zs=(0.0, -0.03), zd=(0.0, -0.01), feet=[0.1, FY, 0.3, -FY],
+               planner=planner)
+    y_prime = lambda_y * -0.03 + (1 - lambda_y) * -FY
     y_bar = -FY + CFG.inner_boundary_offset_m
     assert y_prime < y_bar
     np.testing.assert_allclose(out, [0.1, _eq8(y_prime, y_bar, CFG.a_m2, +1.0), 0.3, -FY], rtol=1e-12)

@@ -58,16 +58,18 @@ def step(gt, ctx) -> GaitState:
 
 
 def test_gait_transition_ports():
-    """Ports: com_state(4), desired_zmp(2), filtered_foot_positions(4), foot_contact(2) -> 13, 2, 6, 1."""
+    """Ports: com_state, desired_zmp, simulated_zmp, filtered_foot_positions, foot_contact -> five outputs."""
     assert ports(GT) == (
-        [("com_state", 4), ("desired_zmp", 2), ("filtered_foot_positions", 4), ("foot_contact", 2)],
-        [("gait_state", 13), ("reference_com", 2), ("support", 6), ("touchdown", 1)])
+        [("com_state", 4), ("desired_zmp", 2), ("simulated_zmp", 2), ("filtered_foot_positions", 4),
+         ("foot_contact", 2)],
+        [("gait_state", 17), ("reference_com", 2), ("support", 6), ("touchdown", 1), ("zmp_reset", 2)])
 
 
 def test_gait_transition_feedthrough():
-    """gait_state and support have no feedthrough; reference_com and touchdown only from the feet and their contact."""
+    """gait_state, support: no feedthrough; reference_com from the feet; touchdown, zmp_reset from every input."""
     for (i, o), v in feedthrough(GT).items():
-        expected = i in ("filtered_foot_positions", "foot_contact") and o in ("reference_com", "touchdown")
+        expected = (o in ("touchdown", "zmp_reset")  # the tick's transition reads every input
+                    or (o == "reference_com" and i in ("filtered_foot_positions", "foot_contact")))
         assert v == expected, (i, o)
 
 

@@ -33,9 +33,9 @@ def _context(reg=REG, com=(0.05, 0.01, 0.2, -0.1), ref=(0.27, FY), des=(0.01, 0.
 
 
 def test_regulator_ports():
-    """Regulator: inputs com_state(4), reference_com(2), desired_zmp(2), touchdown(1); output simulated_zmp(2)."""
-    assert ports(REG) == ([("com_state", 4), ("reference_com", 2), ("desired_zmp", 2), ("touchdown", 1)],
-                          [("simulated_zmp", 2)])
+    """Regulator: com_state(4), reference_com(2), desired_zmp(2), touchdown(1), zmp_reset(2) -> simulated_zmp(2)."""
+    assert ports(REG) == ([("com_state", 4), ("reference_com", 2), ("desired_zmp", 2), ("touchdown", 1),
+                           ("zmp_reset", 2)], [("simulated_zmp", 2)])
 
 
 def test_regulator_gains_are_the_placed_ones():
@@ -68,9 +68,19 @@ def test_regulator_one_update_is_euler_step_of_eq5():
 
 
 def test_regulator_touchdown_resets_to_desired_zmp():
-    """With touchdown = 1 the update sets the simulated ZMP to the desired ZMP input."""
+    """With touchdown = 1 and zmp_reset unconnected the update sets the simulated ZMP to the desired ZMP input."""
     ctx = _context(des=(0.355, -0.03), touchdown=1.0)
     np.testing.assert_array_equal(update_once(REG, ctx), [0.355, -0.03])
+
+
+def test_regulator_touchdown_resets_to_zmp_reset_when_connected():
+    """With zmp_reset connected a touchdown resets the simulated ZMP to it; without touchdown it is not read."""
+    ctx = _context(des=(0.355, -0.03), touchdown=1.0)
+    fix(REG, ctx, zmp_reset=[0.02, 0.04])
+    np.testing.assert_array_equal(update_once(REG, ctx), [0.02, 0.04])
+    plain, with_reset = _context(), _context()
+    fix(REG, with_reset, zmp_reset=[0.02, 0.04])
+    np.testing.assert_array_equal(update_once(REG, with_reset), update_once(REG, plain))
 
 
 def test_regulator_default_state_and_output():

@@ -39,8 +39,8 @@ def feet_out(g, feet, swing=SWING):
 
 
 def test_swing_ports_and_feedthrough():
-    """SwingFootTrajectory: gait_state(13), filtered_foot_positions(4) -> foot_positions(6), both feed through."""
-    assert ports(SWING) == ([("gait_state", 13), ("filtered_foot_positions", 4)], [("foot_positions", 6)])
+    """SwingFootTrajectory: gait_state(17), filtered_foot_positions(4) -> foot_positions(6), both feed through."""
+    assert ports(SWING) == ([("gait_state", 17), ("filtered_foot_positions", 4)], [("foot_positions", 6)])
     assert all(feedthrough(SWING).values())
 
 

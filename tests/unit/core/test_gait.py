@@ -19,21 +19,25 @@ def _single_right_swing(**fields):
 
 
 def test_fields_and_constants():
-    """GaitState has the 13 fields of the gait_state port in order; Support the 6 of the support port."""
+    """GaitState has the 17 fields of the gait_state port in order (adaptive stepping's last); Support the 6."""
     assert GaitState._fields == ("phase", "pivot", "left_x", "left_y", "right_x", "right_y", "kick0_x", "kick0_y",
-                                 "radius", "steps_done", "stage", "ref_x", "ref_y")
-    assert GAIT_STATE_SIZE == 13
+                                 "radius", "steps_done", "stage", "ref_x", "ref_y",
+                                 "liftoff_t", "recovery", "recovery_steps", "capture")
+    assert GAIT_STATE_SIZE == 17
     assert Support._fields == ("left_x", "left_y", "right_x", "right_y", "left_down", "right_down")
     assert SUPPORT_SIZE == 6
     assert (DOUBLE, SINGLE, LEFT, RIGHT, WALKING, STOPPING, SETTLED) == (0.0, 1.0, 0, 1, 0.0, 1.0, 2.0)
 
 
 def test_gait_state_reads_a_logged_row():
-    """A logged row (a numpy vector) reads back as GaitState(*row) with the same values by name."""
-    row = np.arange(13, dtype=float)
+    """A logged row reads back as GaitState(*row) by name; the paper's 13 values alone leave the other 4 at 0."""
+    row = np.arange(17, dtype=float)
     g = GaitState(*row.tolist())
     assert (g.phase, g.left_y, g.radius, g.ref_y) == (0.0, 3.0, 8.0, 12.0)
+    assert (g.liftoff_t, g.recovery, g.recovery_steps, g.capture) == (13.0, 14.0, 15.0, 16.0)
     np.testing.assert_array_equal(np.array(g), row)
+    paper = GaitState(*row[:13].tolist())
+    np.testing.assert_array_equal(np.array(paper), np.concatenate([row[:13], np.zeros(4)]))
 
 
 def test_single_support_properties():

@@ -9,7 +9,8 @@ from simreg_drake.config import WalkConfig
 from simreg_drake.errors import ConfigError, SimregError
 from simreg_drake.experiments.executors import InlineExecutor
 from simreg_drake.experiments.push_sweep import (FRONTIER_COLUMNS, PHASES, SWEEP_STEP, frontier_ratios,
-                                                 push_phase_times, push_sweep, write_frontier_csv)
+                                                 frontier_summary, push_phase_times, push_sweep,
+                                                 write_frontier_csv)
 
 CFG = WalkConfig().validate()
 EVENTS = [{"t": 0.162, "event": "liftoff"}, {"t": 0.496, "event": "touchdown"},
@@ -35,28 +36,54 @@ def test_push_phase_times_needs_the_step():
         push_phase_times(EVENTS[:2], CFG)
 
 
+BOUND_INF = {0.0: 8.0, 90.0: 5.0, 180.0: 10.0}  # a direction's infinite-step capture bound (N s), made up
+
+
+def cell(controller, direction, impulse, phase="mid"):
+    """A sweep row's fields the ratios read: its impulse, its direction's bound and its fraction of it."""
+    b = BOUND_INF[direction]
+    return {"controller": controller, "direction_deg": direction, "phase": phase, "max_impulse_ns": impulse,
+            "bound_inf_ns": b, "bound_fraction": impulse / b}
+
+
+RATIO_ROWS = [cell("simreg", 0.0, 1.0), cell("zmp-preview", 0.0, 4.0), cell("simreg", 90.0, 2.0),
+              cell("zmp-preview", 90.0, 0.0), cell("simreg", 180.0, 2.0)]
+
+
 def test_frontier_ratios_pair_the_controllers():
-    """Per direction and phase: simreg's impulse over the baseline's (inf when the baseline's is 0)."""
-    rows = [{"controller": "simreg", "direction_deg": 0.0, "phase": "mid", "max_impulse_ns": 1.0},
-            {"controller": "zmp-preview", "direction_deg": 0.0, "phase": "mid", "max_impulse_ns": 4.0},
-            {"controller": "simreg", "direction_deg": 90.0, "phase": "mid", "max_impulse_ns": 2.0},
-            {"controller": "zmp-preview", "direction_deg": 90.0, "phase": "mid", "max_impulse_ns": 0.0},
-            {"controller": "simreg", "direction_deg": 180.0, "phase": "mid", "max_impulse_ns": 2.0}]
-    assert frontier_ratios(rows) == [
-        {"direction_deg": 0.0, "phase": "mid", "simreg_ns": 1.0, "zmp_preview_ns": 4.0, "ratio": 0.25},
-        {"direction_deg": 90.0, "phase": "mid", "simreg_ns": 2.0, "zmp_preview_ns": 0.0, "ratio": math.inf}]
+    """Per direction and phase: simreg's impulse over the baseline's (inf when 0), the bound and each one's fraction."""
+    assert frontier_ratios(RATIO_ROWS) == [
+        {"direction_deg": 0.0, "phase": "mid", "simreg_ns": 1.0, "zmp_preview_ns": 4.0, "ratio": 0.25,
+         "bound_inf_ns": 8.0, "simreg_bound_fraction": 1.0 / 8.0, "zmp_preview_bound_fraction": 4.0 / 8.0},
+        {"direction_deg": 90.0, "phase": "mid", "simreg_ns": 2.0, "zmp_preview_ns": 0.0, "ratio": math.inf,
+         "bound_inf_ns": 5.0, "simreg_bound_fraction": 2.0 / 5.0, "zmp_preview_bound_fraction": 0.0}]
+
+
+def test_frontier_summary_medians_and_counts():
+    """Per controller the median fraction of the bound; the paired cells, simreg at or above, the median ratio."""
+    assert frontier_summary(RATIO_ROWS) == {
+        "simreg_median_bound_fraction": pytest.approx(0.2),  # median of 1/8, 2/5, 2/10
+        "zmp-preview_median_bound_fraction": pytest.approx(0.25),  # median of 4/8, 0
+        "cells": 2, "simreg_at_or_above": 1, "median_ratio": math.inf}  # median of 0.25 and inf
 
 
 def test_frontier_csv_columns(tmp_path):
-    """frontier.csv has its columns, a row per cell."""
+    """frontier.csv has its columns (the cell's, the direction's capture bounds, the fraction), a row per cell."""
+    assert FRONTIER_COLUMNS == ("controller", "direction_deg", "phase", "max_impulse_ns", "max_delta_v_mps", "t_s",
+                                "at_bound", "trials", "bound_0_ns", "bound_1_ns", "bound_2_ns", "bound_inf_ns",
+                                "bound_fraction")
     rows = [{"controller": "simreg", "direction_deg": 45.0, "phase": "mid", "t_s": 0.816, "max_impulse_ns": 1.0,
-             "max_delta_v_mps": 0.18, "at_bound": False, "trials": 9}]
+             "max_delta_v_mps": 0.18, "at_bound": False, "trials": 9, "bound_0_ns": 0.5, "bound_1_ns": 1.25,
+             "bound_2_ns": 1.5, "bound_inf_ns": 2.0, "bound_fraction": 1.0 / 2.0}]
     write_frontier_csv(rows, tmp_path / "frontier.csv")
     with open(tmp_path / "frontier.csv", newline="") as f:
         table = list(csv.DictReader(f))
-    assert tuple(table[0]) == FRONTIER_COLUMNS
+    assert len(table) == 1 and tuple(table[0]) == FRONTIER_COLUMNS
     assert table[0]["controller"] == "simreg" and float(table[0]["max_impulse_ns"]) == 1.0
     assert table[0]["at_bound"] == "0" and table[0]["trials"] == "9" and table[0]["direction_deg"] == "45"
+    assert [float(table[0][k]) for k in ("bound_0_ns", "bound_1_ns", "bound_2_ns", "bound_inf_ns")] == \
+        [0.5, 1.25, 1.5, 2.0]
+    assert float(table[0]["bound_fraction"]) == 0.5
 
 
 @pytest.mark.parametrize("kwargs, option", [

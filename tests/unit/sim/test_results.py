@@ -12,7 +12,8 @@ from simreg_drake.sim.results import FullBodyResult, ReplayResult, WalkResult
 
 CFG = WalkConfig().validate()
 FY = CFG.foot_y_m
-SUMMARY_KEYS = {"steps", "steps_commanded", "stride_m", "reading", "fell", "fall_reason", "fall_time_s", "partial",
+SUMMARY_KEYS = {"steps", "steps_commanded", "recovery_steps", "adaptive_stepping", "stride_m", "reading", "fell",
+                "fall_reason", "fall_time_s", "partial",
                 "final_com_speed", "final_com", "final_feet_midpoint", "max_zmp_outside_support",
                 "first_liftoff_time", "first_touchdown_time", "sim_time", "wall_time", "controller", "pushes"}
 
@@ -57,6 +58,7 @@ def test_summary_keys_and_values():
     s = r.summary()
     assert set(s) == SUMMARY_KEYS
     assert (s["steps"], s["steps_commanded"], s["stride_m"], s["reading"]) == (1, 6, 0.3, "modified")
+    assert (s["recovery_steps"], s["adaptive_stepping"]) == (0, CFG.adapts_steps) == (0, True)
     assert (s["fell"], s["fall_reason"], s["fall_time_s"], s["partial"]) == (False, "", None, False)
     assert (s["first_liftoff_time"], s["first_touchdown_time"]) == (0.1, 0.3)
     assert s["final_com_speed"] == pytest.approx(0.05) and s["final_com"] == [0.15, 0.0]
@@ -64,6 +66,13 @@ def test_summary_keys_and_values():
     assert (s["controller"], s["pushes"]) == ("simreg", [[0.2, 1.0, 0.0, 0.1]])
     fallen = WalkResult(**{**synthetic(), "fell": True}, fall_reason="why", fall_time_s=0.25).summary()
     assert (fallen["fell"], fallen["fall_reason"], fallen["fall_time_s"]) == (True, "why", 0.25)
+    # recovery_steps from the last gait row; adaptive_stepping whether it acted (not under the literal reading).
+    base = synthetic()
+    rows = base["gait_state"].copy()
+    rows[-1] = list(GaitState(*rows[-1].tolist())._replace(recovery_steps=2.0))
+    literal = WalkConfig(reading="literal").validate()
+    recovered = WalkResult(**{**base, "gait_state": rows, "config": literal}).summary()
+    assert (recovered["recovery_steps"], recovered["adaptive_stepping"], recovered["steps"]) == (2, False, 1)
 
 
 def test_extending_keeps_every_field_of_the_base():
