@@ -205,12 +205,14 @@ def simulate_walking(walking, duration_s: float, progress=None, realtime_rate: f
         return succeeded
 
     simulator.set_monitor(monitor)
-    simulator.Initialize()
-    t_wall = time.perf_counter()
     chunk = 0.1
     interrupted = False
+    t_wall = time.perf_counter()
     try:
+        # Initialize() runs Python calcs from C++ too: a SIGINT there must also only set the flag.
         with stop:
+            simulator.Initialize()
+            t_wall = time.perf_counter()
             i = 0
             while context.get_time() < duration_s - 1e-12 and not fell["value"] and not stop.raised:
                 i += 1
