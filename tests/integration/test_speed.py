@@ -15,6 +15,7 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Integrator, LogVectorOutput
 
 from simreg_drake.config import WalkConfig
+from simreg_drake.core.gait import GAIT_STATE_SIZE
 from simreg_drake.core.push import Push
 from simreg_drake.experiments import bench, push_sweep as sweep_module
 from simreg_drake.experiments.executors import InlineExecutor
@@ -58,7 +59,7 @@ def test_shared_log_rows_are_the_ports():
     simulator.AdvanceTo(0.6)
     gait = walking.loggers["gait_state"].FindLog(context)
     com = walking.loggers["com_state"].FindLog(context)
-    assert gait.data().shape == (13, gait.num_samples()) and com.data().shape == (4, com.num_samples())
+    assert gait.data().shape == (GAIT_STATE_SIZE, gait.num_samples()) and com.data().shape == (4, com.num_samples())
     np.testing.assert_array_equal(gait.sample_times(), com.sample_times())
     # The last sample is the state at 0.6 s.
     g = walking.system("gait_transition")

@@ -5,10 +5,10 @@ import pytest
 from simreg_drake.experiments.executors import InlineExecutor, open_executor
 from simreg_drake.experiments.push_sweep import frontier_ratios, push_sweep
 
-# A tiny sweep: forward, mid single support, bisection on [0, 4] N s to 1 N s (2 rounds).
-TINY = dict(directions=1, phases=("mid",), max_impulse_ns=4.0, tolerance_ns=1.0, progress=None)
-# Measured: simreg survives 1 N s and falls at 2; the baseline survives the 4 N s bound.
-TINY_EXPECTED = {("simreg", 0.0, "mid"): (1.0, False), ("zmp-preview", 0.0, "mid"): (4.0, True)}
+# A tiny sweep: forward, mid single support, bisection on [0, 10] N s to 2 N s (3 rounds).
+TINY = dict(directions=1, phases=("mid",), max_impulse_ns=10.0, tolerance_ns=2.0, progress=None)
+# Measured: simreg survives 7.5 N s and falls at 8.75; the baseline survives 5 and falls at 6.25.
+TINY_EXPECTED = {("simreg", 0.0, "mid"): (7.5, False), ("zmp-preview", 0.0, "mid"): (5.0, False)}
 
 
 def _key(rows):
@@ -28,9 +28,11 @@ def test_tiny_sweep_in_process_gives_the_measured_frontier(inline_rows, default_
     assert _key(inline_rows) == TINY_EXPECTED
     for r in inline_rows:
         assert r["max_delta_v_mps"] == pytest.approx(r["max_impulse_ns"] / default_config.mass_kg)
-        assert r["trials"] == (1 if r["at_bound"] else 3) and r["t_s"] > 0.7  # the bound, then 2 rounds
-    assert frontier_ratios(inline_rows) == [{"direction_deg": 0.0, "phase": "mid", "simreg_ns": 1.0,
-                                             "zmp_preview_ns": 4.0, "ratio": 0.25}]
+        assert r["trials"] == (1 if r["at_bound"] else 4) and r["t_s"] > 0.7  # the bound, then 3 rounds
+        assert r["bound_fraction"] == pytest.approx(r["max_impulse_ns"] / r["bound_inf_ns"])
+    (ratio,) = frontier_ratios(inline_rows)
+    assert (ratio["direction_deg"], ratio["phase"], ratio["simreg_ns"], ratio["zmp_preview_ns"]) == (0.0, "mid", 7.5, 5.0)
+    assert ratio["ratio"] == pytest.approx(1.5)
 
 
 @pytest.mark.slow

@@ -1,5 +1,7 @@
 """The pendulum walk of the paper's section IV end to end, with both controllers, and pushed."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -190,11 +192,13 @@ def test_moderate_backward_push_mid_step(nominal_pendulum):
 
 
 def test_lateral_push_toward_the_stance_foot_mid_step(nominal_pendulum):
-    """A 1 N s push toward the stance side mid-step: simreg falls, the baseline survives (measured)."""
+    """A 1 N s push toward the stance side mid-step: both survive; simreg without adaptive stepping falls."""
     t = push_phase_times(nominal_pendulum.events, CFG)["mid"]
     push = Push.from_impulse(t, 1.0, 270.0, 0.1)
-    assert not run_trial(TrialSpec("pendulum", "simreg", CFG, (push,), duration_s=NOMINAL_S)).survived
+    assert run_trial(TrialSpec("pendulum", "simreg", CFG, (push,), duration_s=NOMINAL_S)).survived
     assert run_trial(TrialSpec("pendulum", "zmp-preview", CFG, (push,), duration_s=NOMINAL_S)).survived
+    paper = dataclasses.replace(CFG, adaptive_stepping=False).validate()
+    assert not run_trial(TrialSpec("pendulum", "simreg", paper, (push,), duration_s=NOMINAL_S)).survived
 
 
 def test_push_events_and_summary_of_a_pushed_walk():
