@@ -7,6 +7,8 @@ from concurrent.futures import FIRST_COMPLETED, wait
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
 from ..config import WalkConfig
 from ..core.capture import directional_impulse_bounds
 from ..core.push import Push
@@ -52,7 +54,50 @@ BOUND_STEPS = (0, 1, 2, math.inf)
 """Step counts of the capture bound reported with each cell (:func:`capture_bounds`)."""
 
 
-def capture_bounds(config: WalkConfig, direction_deg: float, *, mass_kg: float, sole) -> dict:
+def capture_offset(result, t_s: float, omega: float) -> tuple[float, float]:
+    """The capture point's offset (x, y; m, world) from the pivot foot at ``t_s`` in a walk's ``result``.
+
+    xi = (x + xdot / omega, y + ydot / omega) of the logged COM state at the
+    sample nearest ``t_s``, minus the position of that sample's pivot foot
+    (the stance foot of the step under way, or in double support the foot
+    that will pivot next).
+    """
+    i = int(np.argmin(np.abs(np.asarray(result.t) - t_s)))
+    x, y, vx, vy = (float(v) for v in result.com_state[i])
+    px, py = result.gait(i).foot_xy(result.gait(i).pivot_foot)
+    return x + vx / omega - px, y + vy / omega - py
+
+
+def support_extents(result, t_s: float, sole) -> tuple | None:
+    """In double support at ``t_s``, how far (toe, heel, left, right; m) the two soles reach around the pivot
+    foot (their bounding box; ``sole`` the reach of one sole); None in single support."""
+    i = int(np.argmin(np.abs(np.asarray(result.t) - t_s)))
+    g = result.gait(i)
+    if g.is_single:
+        return None
+    px, py = g.foot_xy(g.pivot_foot)
+    ox, oy = g.foot_xy(1 - g.pivot_foot)
+    toe, heel, left, right = (float(v) for v in sole)
+    dx, dy = ox - px, oy - py
+    return max(toe, dx + toe), max(heel, heel - dx), max(left, dy + left), max(right, right - dy)
+
+
+def first_landing_s(events, t_s: float, min_swing_s: float) -> float:
+    """How soon (s) after ``t_s`` a foot can land in a walk with ``events``: in single support, when the
+    swing under way reaches ``min_swing_s`` (0 if it has); in double support, a whole ``min_swing_s``."""
+    lift = None
+    for e in sorted(events, key=lambda e: e["t"]):
+        if e["t"] > t_s:
+            break
+        if e["event"] == "liftoff":
+            lift = e["t"]
+        elif e["event"] == "touchdown":
+            lift = None
+    return min_swing_s if lift is None else max(lift + min_swing_s - t_s, 0.0)
+
+
+def capture_bounds(config: WalkConfig, direction_deg: float, *, mass_kg: float, sole,
+                   xi0_m=(0.0, 0.0), first_step_s: float | None = None, support=None) -> dict:
     """The largest impulse (N s) of a :data:`PUSH_DURATION_S` push recoverable along ``direction_deg`` with
     0, 1, 2 and infinitely many steps (:func:`~simreg_drake.core.capture.directional_impulse_bounds`).
 
@@ -60,11 +105,17 @@ def capture_bounds(config: WalkConfig, direction_deg: float, *, mass_kg: float, 
     the centre of pressure reaching ``sole`` (toe, heel, left, right; m),
     steps within the config's step bounds (``max_step_length_m``,
     ``max_step_width_m``) and no faster than ``min_swing_s``: the ideal
-    reaction, which no controller of this model can beat.
+    reaction, which no controller of this model can beat from rest.  With
+    ``xi0_m`` (:func:`capture_offset` of the undisturbed walk at the push)
+    ``first_step_s`` (:func:`first_landing_s`) and ``support``
+    (:func:`support_extents`) the pendulum starts from the walk's state
+    instead: its velocity lowers the bound along the walk and raises it
+    against it, a foot already swinging lands sooner, and in double support
+    the other sole widens the support before the first step.
     """
     b = config.step_bounds
     return directional_impulse_bounds(mass_kg, config.omega, tuple(sole), b.half_extents(), b.min_swing_s,
-                                      direction_deg, PUSH_DURATION_S, BOUND_STEPS)
+                                      direction_deg, PUSH_DURATION_S, BOUND_STEPS, xi0_m, first_step_s, support)
 
 
 @dataclass
@@ -103,7 +154,10 @@ def push_sweep(model: str, controllers, executor, *, config: WalkConfig | None =
     max_delta_v_mps, at_bound, trials`` and the direction's capture bound
     (:func:`capture_bounds`): ``bound_0_ns``, ``bound_1_ns``, ``bound_2_ns``,
     ``bound_inf_ns`` and ``bound_fraction`` (``max_impulse_ns`` over
-    ``bound_inf_ns``).
+    ``bound_inf_ns``); and the infinite-step bound from the undisturbed
+    walk's state at the push (:func:`capture_offset`, :func:`first_landing_s`,
+    :func:`support_extents`), ``walking_bound_inf_ns``, with
+    ``walking_bound_fraction``.
     """
     spec = sweep_spec(model)
     config = (config or spec.trial_preset()).validate()
@@ -187,19 +241,28 @@ def push_sweep(model: str, controllers, executor, *, config: WalkConfig | None =
     sole = spec.bound_sole(config)
     bounds = {d: capture_bounds(config, d, mass_kg=mass, sole=sole) for d in dict.fromkeys(c.direction_deg
                                                                                            for c in cells)}
+    walking_state = {p: (capture_offset(nominal, t, config.omega),
+                         first_landing_s(nominal.events, t, config.step_bounds.min_swing_s),
+                         support_extents(nominal, t, sole))
+                     for p, t in times.items() if p in phases}
     rows = []
     for c in cells:
         b = bounds[c.direction_deg]
+        xi0, first, support = walking_state[c.phase]
+        walking = capture_bounds(config, c.direction_deg, mass_kg=mass, sole=sole, xi0_m=xi0,
+                                 first_step_s=first, support=support)[math.inf]
         rows.append({"controller": c.controller, "direction_deg": c.direction_deg, "phase": c.phase, "t_s": c.t_s,
                      "max_impulse_ns": c.lo, "max_delta_v_mps": c.lo / mass, "at_bound": c.at_bound,
                      "trials": c.trials, "bound_0_ns": b[0], "bound_1_ns": b[1], "bound_2_ns": b[2],
-                     "bound_inf_ns": b[math.inf], "bound_fraction": c.lo / b[math.inf]})
+                     "bound_inf_ns": b[math.inf], "bound_fraction": c.lo / b[math.inf],
+                     "walking_bound_inf_ns": walking,
+                     "walking_bound_fraction": c.lo / walking if walking > 0 else math.inf})
     return rows
 
 
 FRONTIER_COLUMNS = ("controller", "direction_deg", "phase", "max_impulse_ns", "max_delta_v_mps", "t_s",
                     "at_bound", "trials", "bound_0_ns", "bound_1_ns", "bound_2_ns", "bound_inf_ns",
-                    "bound_fraction")
+                    "bound_fraction", "walking_bound_inf_ns", "walking_bound_fraction")
 
 
 def write_frontier_csv(rows, path: Path) -> None:
@@ -210,7 +273,8 @@ def write_frontier_csv(rows, path: Path) -> None:
             w.writerow([r["controller"], f"{r['direction_deg']:g}", r["phase"], f"{r['max_impulse_ns']:.4f}",
                         f"{r['max_delta_v_mps']:.5f}", f"{r['t_s']:.4f}", int(r["at_bound"]), r["trials"],
                         *(f"{r[k]:.4f}" for k in ("bound_0_ns", "bound_1_ns", "bound_2_ns", "bound_inf_ns")),
-                        f"{r['bound_fraction']:.4f}"])
+                        f"{r['bound_fraction']:.4f}", f"{r['walking_bound_inf_ns']:.4f}",
+                        f"{r['walking_bound_fraction']:.4f}"])
     atomic_write(Path(path), write)
 
 
@@ -226,7 +290,10 @@ def frontier_ratios(rows) -> list[dict]:
         out.append({"direction_deg": d, "phase": p, "simreg_ns": v, "zmp_preview_ns": b,
                     "ratio": v / b if b > 0 else math.inf, "bound_inf_ns": r["bound_inf_ns"],
                     "simreg_bound_fraction": r["bound_fraction"],
-                    "zmp_preview_bound_fraction": by[("zmp-preview", d, p)]["bound_fraction"]})
+                    "zmp_preview_bound_fraction": by[("zmp-preview", d, p)]["bound_fraction"],
+                    "walking_bound_inf_ns": r["walking_bound_inf_ns"],
+                    "simreg_walking_bound_fraction": r["walking_bound_fraction"],
+                    "zmp_preview_walking_bound_fraction": by[("zmp-preview", d, p)]["walking_bound_fraction"]})
     return out
 
 
@@ -238,6 +305,8 @@ def frontier_summary(rows) -> dict:
     for c in dict.fromkeys(r["controller"] for r in rows):
         fr = [r["bound_fraction"] for r in rows if r["controller"] == c]
         out[f"{c}_median_bound_fraction"] = statistics.median(fr) if fr else math.nan
+        fw = [r["walking_bound_fraction"] for r in rows if r["controller"] == c]
+        out[f"{c}_median_walking_bound_fraction"] = statistics.median(fw) if fw else math.nan
     ratios = frontier_ratios(rows)
     if ratios:
         out["cells"] = len(ratios)
