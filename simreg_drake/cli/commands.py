@@ -179,7 +179,8 @@ def cmd_push_sweep(args) -> int:
         raise SimregError(f"--out: cannot write the results into {out}: {e.strerror or e}") from None
     for r in rows:
         print(f"{r['controller']:12s} {r['direction_deg']:6.1f} deg {r['phase']:7s} {r['max_impulse_ns']:7.3f} N s "
-              f"{r['max_delta_v_mps']:6.3f} m/s {100 * r['bound_fraction']:5.1f} % of the bound"
+              f"{r['max_delta_v_mps']:6.3f} m/s {100 * r['walking_bound_fraction']:5.1f} % of the bound from the walk "
+              f"({100 * r['bound_fraction']:.1f} % at rest)"
               f"{'  (at --max-impulse)' if r['at_bound'] else ''}")
     print(f"wrote {out}/frontier.csv, {out}/frontier.png, {out}/summary.json ({wall:.1f} s, {stats['trials']} "
           f"trials, {trials_per_minute:.1f} trials/min)", file=sys.stderr)
