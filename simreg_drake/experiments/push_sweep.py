@@ -54,6 +54,10 @@ BOUND_STEPS = (0, 1, 2, math.inf)
 """Step counts of the capture bound reported with each cell (:func:`capture_bounds`)."""
 
 
+def _nearest_sample(result, t_s: float) -> int:
+    return int(np.argmin(np.abs(np.asarray(result.t) - t_s)))
+
+
 def capture_offset(result, t_s: float, omega: float) -> tuple[float, float]:
     """The capture point's offset (x, y; m, world) from the pivot foot at ``t_s`` in a walk's ``result``.
 
@@ -62,17 +66,17 @@ def capture_offset(result, t_s: float, omega: float) -> tuple[float, float]:
     (the stance foot of the step under way, or in double support the foot
     that will pivot next).
     """
-    i = int(np.argmin(np.abs(np.asarray(result.t) - t_s)))
+    i = _nearest_sample(result, t_s)
     x, y, vx, vy = (float(v) for v in result.com_state[i])
-    px, py = result.gait(i).foot_xy(result.gait(i).pivot_foot)
+    g = result.gait(i)
+    px, py = g.foot_xy(g.pivot_foot)
     return x + vx / omega - px, y + vy / omega - py
 
 
 def support_extents(result, t_s: float, sole) -> tuple | None:
     """In double support at ``t_s``, how far (toe, heel, left, right; m) the two soles reach around the pivot
     foot (their bounding box; ``sole`` the reach of one sole); None in single support."""
-    i = int(np.argmin(np.abs(np.asarray(result.t) - t_s)))
-    g = result.gait(i)
+    g = result.gait(_nearest_sample(result, t_s))
     if g.is_single:
         return None
     px, py = g.foot_xy(g.pivot_foot)
@@ -241,16 +245,18 @@ def push_sweep(model: str, controllers, executor, *, config: WalkConfig | None =
     sole = spec.bound_sole(config)
     bounds = {d: capture_bounds(config, d, mass_kg=mass, sole=sole) for d in dict.fromkeys(c.direction_deg
                                                                                            for c in cells)}
-    walking_state = {p: (capture_offset(nominal, t, config.omega),
-                         first_landing_s(nominal.events, t, config.step_bounds.min_swing_s),
-                         support_extents(nominal, t, sole))
-                     for p, t in times.items() if p in phases}
+    # The bound from the walk's state depends on the cell's direction and phase, not on its controller.
+    walking_bounds = {}
+    for p in dict.fromkeys(c.phase for c in cells):
+        t = times[p]
+        state = dict(xi0_m=capture_offset(nominal, t, config.omega), support=support_extents(nominal, t, sole),
+                     first_step_s=first_landing_s(nominal.events, t, config.step_bounds.min_swing_s))
+        for d in bounds:
+            walking_bounds[(d, p)] = capture_bounds(config, d, mass_kg=mass, sole=sole, **state)[math.inf]
     rows = []
     for c in cells:
         b = bounds[c.direction_deg]
-        xi0, first, support = walking_state[c.phase]
-        walking = capture_bounds(config, c.direction_deg, mass_kg=mass, sole=sole, xi0_m=xi0,
-                                 first_step_s=first, support=support)[math.inf]
+        walking = walking_bounds[(c.direction_deg, c.phase)]
         rows.append({"controller": c.controller, "direction_deg": c.direction_deg, "phase": c.phase, "t_s": c.t_s,
                      "max_impulse_ns": c.lo, "max_delta_v_mps": c.lo / mass, "at_bound": c.at_bound,
                      "trials": c.trials, "bound_0_ns": b[0], "bound_1_ns": b[1], "bound_2_ns": b[2],

@@ -87,10 +87,29 @@ _STRIDE_LIMITS: dict = {}
 """mighty_stride_limit_m's results by (COM height, foot y)."""
 
 
+def _largest_reached(reach, q, start: float) -> float:
+    """The largest distance ``reach(q, d) -> (q, reached)`` reaches from ``start`` (reached or not): a
+    continuation 5 mm at a time from the last pose reached, then bisection of the last interval to 0.1 mm."""
+    good, step = start, 0.005
+    while good < 1.0:
+        q_try, ok = reach(q, good + step)
+        if not ok:
+            break
+        q, good = q_try, good + step
+    bad = good + step
+    while bad - good > 1e-4:
+        mid = 0.5 * (good + bad)
+        q_try, ok = reach(q, mid)
+        if ok:
+            q, good = q_try, mid
+        else:
+            bad = mid
+    return good
+
+
 def _stride_limit(config: WalkConfig) -> float:
     ik = ik_observer_for(config, max_iterations=60, tolerance_m=1e-7)
     h, y = config.com_height_m, config.foot_y_m
-    q = ik.initial_positions()
 
     def reach(q, s):
         # The walk brings the COM over the front sole before the rear foot
@@ -99,29 +118,12 @@ def _stride_limit(config: WalkConfig) -> float:
         q, com_err, foot_err, ori_err = ik.solve(q, [0.0, 0.0, h], feet)
         return q, max(com_err, foot_err, ori_err * 0.05) < REACH_TOLERANCE_M
 
-    # Continuation: spread the feet 5 mm at a time from the standing pose,
-    # then bisect the last interval to 0.1 mm.
-    good, step = 0.0, 0.005
-    while good < 1.0:
-        q_try, ok = reach(q, good + step)
-        if not ok:
-            break
-        q, good = q_try, good + step
-    bad = good + step
-    while bad - good > 1e-4:
-        mid = 0.5 * (good + bad)
-        q_try, ok = reach(q, mid)
-        if ok:
-            q, good = q_try, mid
-        else:
-            bad = mid
-    return good
+    return _largest_reached(reach, ik.initial_positions(), 0.0)
 
 
 def _width_limit(config: WalkConfig) -> float:
     ik = ik_observer_for(config, max_iterations=60, tolerance_m=1e-7)
     h, y = config.com_height_m, config.foot_y_m
-    q = ik.initial_positions()
 
     def reach(q, w):
         # A sideways step: the feet w apart in y, the COM between them over the feet's x.
@@ -129,24 +131,8 @@ def _width_limit(config: WalkConfig) -> float:
         q, com_err, foot_err, ori_err = ik.solve(q, [0.0, y - 0.5 * w, h], feet)
         return q, max(com_err, foot_err, ori_err * 0.05) < REACH_TOLERANCE_M
 
-    good, step = 2.0 * y, 0.005
-    q, ok = reach(q, good)
-    if not ok:
-        return good
-    while good < 1.0:
-        q_try, ok = reach(q, good + step)
-        if not ok:
-            break
-        q, good = q_try, good + step
-    bad = good + step
-    while bad - good > 1e-4:
-        mid = 0.5 * (good + bad)
-        q_try, ok = reach(q, mid)
-        if ok:
-            q, good = q_try, mid
-        else:
-            bad = mid
-    return good
+    q, ok = reach(ik.initial_positions(), 2.0 * y)
+    return _largest_reached(reach, q, 2.0 * y) if ok else 2.0 * y
 
 
 _WIDTH_LIMITS: dict = {}

@@ -1,6 +1,5 @@
 """simreg_drake.blocks.zmp_saturator: ZmpSaturator, the desired ZMP moved into the support (Fig. 3)."""
 
-import math
 
 import numpy as np
 import pytest
@@ -11,6 +10,7 @@ from simreg_drake.blocks.zmp_saturator import ZmpSaturator
 from simreg_drake.config import WalkConfig
 from simreg_drake.core.gait import Support, support_region
 from simreg_drake.core.polygon import Sole, point_in_polygon
+from tests.helpers.geometry import assert_nearest_point
 from tests.helpers.systems import feedthrough, fix, ports, simulate_open_loop
 
 FAST = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -31,25 +31,6 @@ def _saturate(sat, zmp, support):
     ctx = sat.CreateDefaultContext()
     fix(sat, ctx, simulated_zmp=zmp, support=support)
     return sat.desired_zmp_output.Eval(ctx).copy()
-
-
-def _dense_boundary(poly, per_edge=2000):
-    n = len(poly)
-    t = np.linspace(0.0, 1.0, per_edge, endpoint=False)[:, None]
-    pts = np.vstack([poly[i] + t * (poly[(i + 1) % n] - poly[i]) for i in range(n)])
-    return pts, max(np.hypot(*(poly[(i + 1) % n] - poly[i])) for i in range(n)) / per_edge
-
-
-def _assert_nearest_point(poly, q, p):
-    q, p = np.asarray(q, float), np.asarray(p, float)
-    assert point_in_polygon(poly, p, tol=1e-9), (poly, q, p)
-    if point_in_polygon(poly, q, tol=0.0):
-        np.testing.assert_array_equal(p, q)
-        return
-    boundary, spacing = _dense_boundary(poly)
-    d = math.hypot(*(q - p))
-    d_samples = np.hypot(*(boundary - q).T)
-    assert d <= d_samples.min() + 1e-12 and d_samples.min() - d <= spacing + 1e-12
 
 
 def test_saturator_ports_and_feedthrough():
@@ -133,11 +114,11 @@ def test_saturator_output_on_random_soles_is_inside_and_nearest(case):
     ctx = sat.CreateDefaultContext()
     sat.simulated_zmp_input.FixValue(ctx, np.array(q))
     sat.support_input.FixValue(ctx, support)
-    _assert_nearest_point(support_region(support, toe, heel, side), q, sat.desired_zmp_output.Eval(ctx).copy())
+    assert_nearest_point(support_region(support, toe, heel, side), q, sat.desired_zmp_output.Eval(ctx).copy())
     moved = support.copy()
     moved[0:4] += 0.3
     sat.support_input.FixValue(ctx, moved)
-    _assert_nearest_point(support_region(moved, toe, heel, side), q, sat.desired_zmp_output.Eval(ctx))
+    assert_nearest_point(support_region(moved, toe, heel, side), q, sat.desired_zmp_output.Eval(ctx))
 
 
 SAT_CTX = SAT.CreateDefaultContext()

@@ -11,6 +11,7 @@ from simreg_drake.config import WalkConfig
 from simreg_drake.core.polygon import (Sole, convex_hull, inside_edges, point_in_polygon, polygon_edges,
                                        project_edges, project_to_polygon, signed_distance_outside, sole_edges,
                                        sole_polygon)
+from tests.helpers.geometry import assert_nearest_point, dense_boundary
 
 FAST = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 CFG = WalkConfig().validate()
@@ -33,29 +34,6 @@ def _is_strictly_convex_ccw(poly):
         if (b[0] - a[0]) * (c[1] - b[1]) - (b[1] - a[1]) * (c[0] - b[0]) <= 0.0:
             return False
     return True
-
-
-def _dense_boundary(poly, per_edge=2000):
-    n = len(poly)
-    t = np.linspace(0.0, 1.0, per_edge, endpoint=False)[:, None]
-    pts = np.vstack([poly[i] + t * (poly[(i + 1) % n] - poly[i]) for i in range(n)])
-    spacing = max(np.hypot(*(poly[(i + 1) % n] - poly[i])) for i in range(n)) / per_edge
-    return pts, spacing
-
-
-def _assert_nearest_point(poly, q, p):
-    """p is q when q is inside, else on the boundary and no boundary sample is nearer."""
-    q, p = np.asarray(q, float), np.asarray(p, float)
-    assert point_in_polygon(poly, p, tol=1e-9), (poly, q, p)
-    if point_in_polygon(poly, q, tol=0.0):
-        np.testing.assert_array_equal(p, q)
-        return
-    boundary, spacing = _dense_boundary(poly)
-    d = math.hypot(*(q - p))
-    d_samples = np.hypot(*(boundary - q).T)
-    assert d <= d_samples.min() + 1e-12
-    assert d_samples.min() - d <= spacing + 1e-12
-    assert np.hypot(*(boundary - p).T).min() <= spacing + 1e-12  # p lies on the boundary
 
 
 # ----------------------------------------------------------------------------
@@ -176,8 +154,8 @@ def test_project_to_polygon_is_nearest_boundary_point_bruteforce():
             if point_in_polygon(hull, q, tol=0.0):
                 continue
             p = project_to_polygon(hull, q)
-            _assert_nearest_point(hull, q, p)
-            boundary, _ = _dense_boundary(hull)
+            assert_nearest_point(hull, q, p)
+            boundary, _ = dense_boundary(hull)
             best = boundary[int(np.argmin(np.hypot(*(boundary - q).T)))]
             assert np.hypot(*(best - p)) <= 1e-2  # the nearest sample is where p is
             assert signed_distance_outside(hull, q) == pytest.approx(math.hypot(*(q - p)), rel=1e-12)
@@ -224,7 +202,7 @@ def test_projection_on_random_hull_is_inside_and_nearest(case):
     """project_to_polygon (and its float form) gives the nearest point of random convex hulls."""
     hull, q = case
     p = project_to_polygon(hull, q)
-    _assert_nearest_point(hull, q, p)
+    assert_nearest_point(hull, q, p)
     assert project_edges(polygon_edges(hull), *q) == tuple(p)
     assert signed_distance_outside(hull, q) == math.hypot(q[0] - p[0], q[1] - p[1])
 

@@ -2,33 +2,21 @@
 
 import numpy as np
 import pytest
-from pydrake.geometry import HalfSpace, Sphere
 from pydrake.math import RigidTransform
-from pydrake.multibody.plant import AddMultibodyPlant, CoulombFriction, MultibodyPlant, MultibodyPlantConfig
-from pydrake.multibody.tree import SpatialInertia, UnitInertia
+from pydrake.multibody.plant import MultibodyPlant
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
 from simreg_drake.errors import ConfigError
 from simreg_drake.plants import mighty
 from simreg_drake.plants.com_estimator import ComEstimator
+from tests.helpers.plants import add_box_on_ground
 from tests.helpers.systems import feedthrough, ports
 
 
 def _box_on_ground(mass=2.0, com_offset=(0.01, -0.02)):
     builder = DiagramBuilder()
-    plant, _ = AddMultibodyPlant(MultibodyPlantConfig(time_step=1e-3, discrete_contact_approximation="sap"),
-                                 builder)
-    inertia = SpatialInertia(mass, np.array([com_offset[0], com_offset[1], 0.0]),
-                             UnitInertia.SolidBox(0.1, 0.1, 0.02))
-    body = plant.AddRigidBody("box", inertia)
-    friction = CoulombFriction(1.0, 1.0)
-    plant.RegisterCollisionGeometry(plant.world_body(), RigidTransform(), HalfSpace(), "ground", friction)
-    for dx in (-0.05, 0.05):
-        for dy in (-0.05, 0.05):
-            plant.RegisterCollisionGeometry(body, RigidTransform([dx, dy, -0.01]), Sphere(0.002), f"c{dx}{dy}",
-                                            friction)
-    plant.Finalize()
+    plant, body = add_box_on_ground(builder, mass, com_offset)
     estimator = builder.AddSystem(ComEstimator(plant, [plant.GetModelInstanceByName("DefaultModelInstance")]))
     builder.Connect(plant.get_state_output_port(), estimator.plant_state_input)
     sim = Simulator(builder.Build())

@@ -11,6 +11,7 @@ from pydrake.systems.framework import DiagramBuilder
 
 from simreg_drake.errors import SimregError
 from simreg_drake.plants.contact_zmp import ContactZmpSensor, center_of_pressure
+from tests.helpers.plants import add_box_on_ground
 from tests.helpers.systems import feedthrough, ports
 
 G = 9.81  # MultibodyPlant's default gravity
@@ -132,17 +133,7 @@ def test_contact_threshold_must_be_positive(feet):
 def test_sensor_measures_a_resting_box_as_one_foot():
     """A resting box as the only (left) foot: its weight, left contact only, the ZMP under its COM."""
     builder = DiagramBuilder()
-    plant, _ = AddMultibodyPlant(MultibodyPlantConfig(time_step=1e-3, discrete_contact_approximation="sap"),
-                                 builder)
-    body = plant.AddRigidBody("box", SpatialInertia(2.0, np.array([0.01, -0.02, 0.0]),
-                                                    UnitInertia.SolidBox(0.1, 0.1, 0.02)))
-    friction = CoulombFriction(1.0, 1.0)
-    plant.RegisterCollisionGeometry(plant.world_body(), RigidTransform(), HalfSpace(), "ground", friction)
-    for dx in (-0.05, 0.05):
-        for dy in (-0.05, 0.05):
-            plant.RegisterCollisionGeometry(body, RigidTransform([dx, dy, -0.01]), Sphere(0.002), f"c{dx}{dy}",
-                                            friction)
-    plant.Finalize()
+    plant, body = add_box_on_ground(builder)
     sensor = builder.AddSystem(ContactZmpSensor(plant, [body], [], contact_threshold_n=1.0))
     builder.Connect(plant.get_contact_results_output_port(), sensor.contact_results_input)
     sim = Simulator(builder.Build())
