@@ -1,0 +1,314 @@
+"""simreg_drake.core.command: the walk command, its command-line forms and schedule, and the step planner."""
+
+import argparse
+import math
+
+import pytest
+
+from simreg_drake.config import WalkConfig
+from simreg_drake.core.command import (GOAL, VELOCITY, WALK_COMMAND_SIZE, StepLimits, StepPlan, TimedCommand,
+                                       WalkCommand, attach_option_values, body_frame, clamp_landing, command_at,
+                                       command_schedule, foot_slot, goal_facing, goal_reached, lateral_range,
+                                       parse_command, parse_goal, plan_goal_step, plan_step, plan_velocity_step,
+                                       step_duration)
+from simreg_drake.core.heading import (Pose2, angle_difference, disjoint_lateral_offset, feet_heading,
+                                       relative_pose, rotated_sole_polygon, separating_gap, to_heading)
+from simreg_drake.errors import ConfigError
+
+CFG = WalkConfig().validate()
+SOLE = CFG.sole
+LIMITS = StepLimits.for_walk(CFG.stride_m, CFG.foot_y_m).validate(SOLE)
+MIGHTY_SOLE = (0.0564, 0.0426, 0.036)  # models.mighty_replay.mighty_walk_config(): sole, stride 0.1, foot_y 0.042
+MIGHTY_LIMITS = StepLimits.for_walk(0.1, 0.042).validate(MIGHTY_SOLE)
+DEG = math.pi / 180.0
+
+
+def test_command_vector_fields_and_constructors():
+    """WalkCommand is 8 named floats; a zero velocity is a stop, a goal is not; goal_pose reads the goal."""
+    assert WALK_COMMAND_SIZE == 8
+    v = WalkCommand.velocity(0.2, -0.05, 0.3)
+    assert (v.mode, v.vx_mps, v.vy_mps, v.wz_radps, v.stop) == (VELOCITY, 0.2, -0.05, 0.3, 0.0)
+    assert not v.is_goal and not v.is_stop
+    assert WalkCommand.velocity().is_stop and WalkCommand.stand() == WalkCommand.velocity(0, 0, 0)
+    g = WalkCommand.goal(0.6, 0.4, math.pi / 2)
+    assert g.mode == GOAL and g.is_goal and not g.is_stop and g.goal_pose == (0.6, 0.4, math.pi / 2)
+    assert WalkCommand(*list(g)) == g
+
+
+def test_command_validation_names_the_field():
+    """A non-finite value, an unknown mode or stop flag is refused naming the field."""
+    with pytest.raises(ConfigError, match=r"^walk_command\.vx_mps"):
+        WalkCommand.velocity(math.nan).validate()
+    with pytest.raises(ConfigError, match=r"^walk_command\.mode"):
+        WalkCommand(2.0, 0, 0, 0, 0, 0, 0, 0).validate()
+    with pytest.raises(ConfigError, match=r"^walk_command\.stop"):
+        WalkCommand(0.0, 0, 0, 0, 0, 0, 0, 0.5).validate()
+
+
+def test_parse_command_reads_deg_per_second_as_rad():
+    """--command T,VX,VY,WZ: seconds, m/s, m/s and deg/s (stored in rad/s)."""
+    tc = parse_command("3, 0.2, -0.05, 30")
+    assert tc == TimedCommand(3.0, WalkCommand.velocity(0.2, -0.05, 30 * DEG))
+    assert parse_command("9,0,0,0").command.is_stop
+
+
+@pytest.mark.parametrize("text, match", [
+    ("1,0.2,0", r"^--command: needs T,VX,VY,WZ, 4 numbers"),
+    ("1,fast,0,0", r"^--command VX: must be a number"),
+    ("-1,0,0,0", r"^--command T: must be in \[0, 3600\] s"),
+    ("0,2,0,0", r"^--command VX: must be in \[-1, 1\] m/s, got 2"),
+    ("0,0,0.6,0", r"^--command VY: must be in \[-0.5, 0.5\] m/s"),
+    ("0,0,0,200", r"^--command WZ: must be in \[-180, 180\] deg/s"),
+    ("0,nan,0,0", r"^--command VX: must be a finite number"),
+])
+def test_parse_command_errors_name_the_option_and_range(text, match):
+    """A bad --command is a ConfigError naming the option, the field and its range."""
+    with pytest.raises(ConfigError, match=match):
+        parse_command(text)
+
+
+def test_parse_goal_with_and_without_yaw():
+    """--goal X,Y[,YAW_DEG]: metres, metres and degrees (stored in rad); the yaw defaults to 0; X may be negative."""
+    assert parse_goal("1.0,0") == WalkCommand.goal(1.0, 0.0, 0.0)
+    assert parse_goal("-0.5,0").goal_pose == (-0.5, 0.0, 0.0)
+    assert parse_goal("0.6,0.4,90").goal_pose == pytest.approx((0.6, 0.4, math.pi / 2))
+
+
+@pytest.mark.parametrize("text, match", [
+    ("1.0", r"^--goal: needs X,Y,YAW_DEG, 2 or 3 numbers"),
+    ("1,2,3,4", r"^--goal: needs X,Y,YAW_DEG"),
+    ("1,north", r"^--goal Y: must be a number"),
+    ("200,0", r"^--goal X: must be in \[-100, 100\] m"),
+    ("0,0,400", r"^--goal YAW_DEG: must be in \[-360, 360\] deg"),
+])
+def test_parse_goal_errors_name_the_option_and_range(text, match):
+    """A bad --goal is a ConfigError naming the option, the field and its range."""
+    with pytest.raises(ConfigError, match=match):
+        parse_goal(text)
+
+
+def test_attach_option_values_lets_argparse_read_a_negative_goal():
+    """argparse refuses '--goal -0.5,0'; joined into '--goal=-0.5,0' it reads it, other arguments untouched."""
+    parser = argparse.ArgumentParser(exit_on_error=False)
+    parser.add_argument("--goal")
+    parser.add_argument("--command", action="append")
+    parser.add_argument("--out")
+    argv = ["--goal", "-0.5,0", "--command", "0,-0.1,0,0", "--out", "x"]
+    assert attach_option_values(argv) == ["--goal=-0.5,0", "--command=0,-0.1,0,0", "--out", "x"]
+    args = parser.parse_args(attach_option_values(argv))
+    assert (args.goal, args.command, args.out) == ("-0.5,0", ["0,-0.1,0,0"], "x")
+
+
+def test_schedule_is_piecewise_constant():
+    """command_at: stand before the first entry, then each entry's command from its time on (sorted)."""
+    s = command_schedule([parse_command("3,0,0,30"), parse_command("0.5,0.2,0,0"), parse_command("6,0,0,0")])
+    assert [e.t_s for e in s] == [0.5, 3.0, 6.0]
+    assert command_at(s, 0.0) == WalkCommand.stand()
+    assert command_at(s, 0.5) == WalkCommand.velocity(0.2)
+    assert command_at(s, 2.999) == WalkCommand.velocity(0.2)
+    assert command_at(s, 3.0 - 1e-12) == WalkCommand.velocity(0.0, 0.0, 30 * DEG)
+    assert command_at(s, 100.0).is_stop
+    assert command_at((), 1.0) == WalkCommand.stand()
+
+
+def test_schedule_refuses_two_commands_at_one_time():
+    """Two entries at the same T, or a negative time, are refused."""
+    with pytest.raises(ConfigError, match=r"^--command T: two commands at 1 s"):
+        command_schedule([parse_command("1,0.1,0,0"), parse_command("1,0,0,0")])
+    with pytest.raises(ConfigError, match=r"^commands\[0\]\.t_s"):
+        command_schedule([TimedCommand(-1.0, WalkCommand.stand())])
+
+
+def test_limits_for_a_walk_and_their_validation():
+    """for_walk scales the limits with the stride; a stance narrower than the soles' clearance is refused."""
+    assert (LIMITS.max_forward_m, LIMITS.max_backward_m, LIMITS.stance_width_m) == pytest.approx((0.3, 0.15, 0.09))
+    with pytest.raises(ConfigError, match=r"^step_limits\.stance_width_m: must be > 0\.072"):
+        LIMITS._replace(stance_width_m=0.07).validate(SOLE)
+    with pytest.raises(ConfigError, match=r"^step_limits\.max_yaw_rad"):
+        LIMITS._replace(max_yaw_rad=1.0).validate(SOLE)
+    with pytest.raises(ConfigError, match=r"^step_limits\.max_forward_m"):
+        LIMITS._replace(max_forward_m=0.0).validate(SOLE)
+
+
+def test_body_frame_and_slots_of_the_initial_stance():
+    """The body frame of either initial foot is the origin; its slots are the feet."""
+    left, right = (0.0, 0.045, 0.0), (0.0, -0.045, 0.0)
+    assert body_frame(left, True, 0.09) == pytest.approx((0, 0, 0))
+    assert body_frame(right, False, 0.09) == pytest.approx((0, 0, 0))
+    assert foot_slot((0, 0, 0), True, 0.09) == pytest.approx(left)
+    assert goal_reached(left, right, (0, 0, 0), LIMITS)
+    assert not goal_reached(left, right, (0.01, 0, 0), LIMITS)
+
+
+def _within_limits(pivot, landing, kick0, kicking_left, limits, sole):
+    """The landing is where clamp_landing leaves it, and its sole is disjoint from the pivot's by the clearance."""
+    rel = relative_pose(pivot, landing)
+    k0 = relative_pose(pivot, kick0).yaw
+    assert clamp_landing(rel, k0, kicking_left, limits, sole) == pytest.approx(rel, abs=1e-12)
+    assert abs(angle_difference(landing[2], kick0[2])) <= limits.max_yaw_rad + 1e-12
+    gap = separating_gap(rotated_sole_polygon(pivot, sole), rotated_sole_polygon(landing, sole))
+    assert gap >= limits.clearance_m - 1e-12
+
+
+def test_velocity_step_of_the_papers_stride():
+    """0.75 m/s over a 0.4 s step from the initial stance: the right foot lands 0.3 m ahead, s = (0.3, 0)."""
+    left, right = Pose2(0.0, 0.045, 0.0), Pose2(0.0, -0.045, 0.0)
+    plan = plan_velocity_step(left, right, False, WalkCommand.velocity(0.75), 0.4, LIMITS, SOLE)
+    assert plan == pytest.approx(StepPlan(1.0, 0.3, -0.09, 0.0, 0.3, 0.0, 0.0))
+    assert plan.landing_pose(left) == pytest.approx((0.3, -0.045, 0.0))
+
+
+def test_velocity_step_is_bounded():
+    """A command beyond the limits is held to them: forward, backward, sideways and in yaw."""
+    left, right = Pose2(0.0, 0.045, 0.0), Pose2(0.0, -0.045, 0.0)
+    fast = plan_velocity_step(left, right, False, WalkCommand.velocity(1.0), 0.4, LIMITS, SOLE)
+    assert fast.landing_u_m == pytest.approx(0.3)
+    back = plan_velocity_step(left, right, False, WalkCommand.velocity(-1.0), 0.4, LIMITS, SOLE)
+    assert back.landing_u_m == pytest.approx(-0.15)
+    side = plan_velocity_step(right, left, True, WalkCommand.velocity(0.0, 0.5), 0.4, LIMITS, SOLE)
+    assert side.landing_w_m == pytest.approx(LIMITS.stance_width_m + LIMITS.max_sideways_m)
+    turn = plan_velocity_step(right, left, True, WalkCommand.velocity(0.0, 0.0, 3.0), 0.4, LIMITS, SOLE)
+    assert turn.landing_yaw_rad == pytest.approx(LIMITS.max_yaw_rad)
+    _within_limits(right, turn.landing_pose(right), left, True, LIMITS, SOLE)
+
+
+def test_velocity_step_duration_defaults_and_bounds():
+    """The planned step lasts the last measured one, the nominal one before any, within the bounds."""
+    assert step_duration(0.0, LIMITS) == LIMITS.nominal_step_s
+    assert step_duration(0.33, LIMITS) == 0.33
+    assert step_duration(5.0, LIMITS) == LIMITS.max_step_s
+    a = plan_velocity_step((0, 0.045, 0), (0, -0.045, 0), False, WalkCommand.velocity(0.2), 0.5, LIMITS, SOLE)
+    assert a.stride_u_m == pytest.approx(0.1)
+
+
+def test_stop_squares_the_feet_then_stands():
+    """A stop puts the kicking foot beside the pivot (s = 0); once there, no step."""
+    pivot, kick = Pose2(0.3, -0.045, 0.1), Pose2(0.05, 0.06, 0.0)
+    plan = plan_velocity_step(pivot, kick, True, WalkCommand.stand(), 0.4, LIMITS, SOLE)
+    assert plan.step == 1.0 and (plan.stride_u_m, plan.stride_w_m) == (0.0, 0.0)
+    assert (plan.landing_u_m, plan.landing_w_m, plan.landing_yaw_rad) == pytest.approx((0.0, 0.09, 0.0))
+    square = plan.landing_pose(pivot)
+    assert plan_velocity_step(pivot, square, True, WalkCommand.stand(), 0.4, LIMITS, SOLE).step == 0.0
+
+
+def _walk(command_at_t, n_steps, limits=LIMITS, sole=SOLE, fy=0.045, step_s=0.4):
+    """Ideal steps (each lands where planned, every step_s): returns [(t, left, right, plan)] after each."""
+    feet = [Pose2(0.0, fy, 0.0), Pose2(0.0, -fy, 0.0)]
+    kick, t, log = 1, 0.0, []
+    for _ in range(n_steps):
+        pivot = 1 - kick
+        plan = plan_step(feet[pivot], feet[kick], kick == 0, command_at_t(t), step_s, limits, sole)
+        if plan.step:
+            landing = plan.landing_pose(feet[pivot])
+            _within_limits(feet[pivot], landing, feet[kick], kick == 0, limits, sole)
+            feet[kick] = landing
+        t += step_s
+        log.append((t, feet[0], feet[1], plan))
+        kick = 1 - kick
+    return log
+
+
+def test_command_sequence_of_ideal_steps_tracks_each_segment():
+    """Forward 0.2 m/s, 30 deg/s, 0.05 m/s leftward, stop (3 s each): the feet's mean speeds within 10 %, then rest."""
+    schedule = command_schedule([parse_command("0,0.2,0,0"), parse_command("3,0,0,30"),
+                                 parse_command("6,0,0.05,0"), parse_command("9,0,0,0")])
+    log = _walk(lambda t: command_at(schedule, t), 30)
+    heads = [(t, feet_heading(lf, rf)) for t, lf, rf, _ in log]
+
+    def rates(t0, t1):
+        seg = [h for h in heads if t0 + 0.4 < h[0] <= t1 + 1e-9]
+        (ta, a), (tb, b) = seg[0], seg[-1]
+        u, w = to_heading(a, b.x, b.y)
+        return u / (tb - ta), w / (tb - ta), angle_difference(b.yaw, a.yaw) / (tb - ta)
+
+    vx, vy, wz = rates(0.0, 3.0)
+    assert vx == pytest.approx(0.2, rel=0.1) and abs(vy) < 0.01 and abs(wz) < 1e-9
+    vx, vy, wz = rates(3.0, 6.0)
+    assert wz == pytest.approx(30 * DEG, rel=0.1) and abs(vx) < 0.02
+    vx, vy, wz = rates(6.0, 9.0)
+    assert vy == pytest.approx(0.05, rel=0.1) and abs(vx) < 0.005 and abs(wz) < 1e-9
+    rest = [p.step for t, _, _, p in log if t > 10.0]
+    assert rest and not any(rest)
+
+
+def test_turning_in_place_keeps_the_soles_disjoint():
+    """Turning on the spot at the yaw limit: every landing within limits and disjoint from the pivot (checked per step)."""
+    log = _walk(lambda t: WalkCommand.velocity(0.0, 0.0, 2.0), 24)
+    yaw = feet_heading(log[-1][1], log[-1][2]).yaw
+    assert abs(yaw) > 0.0
+    for _, lf, rf, _ in log:
+        assert separating_gap(rotated_sole_polygon(lf, SOLE), rotated_sole_polygon(rf, SOLE)) >= LIMITS.clearance_m - 1e-12
+
+
+def test_goal_facing_prefers_the_shorter_direction():
+    """Ahead: no turn; 0.5 m behind: walk backward (no turn); 5 m behind: turn round; near: the goal's yaw."""
+    body = Pose2(0.0, 0.0, 0.0)
+    assert goal_facing(body, (2.0, 0.0, 0.0), LIMITS, SOLE) == pytest.approx(0.0)
+    assert goal_facing(body, (-0.5, 0.0, 0.0), LIMITS, SOLE) == pytest.approx(0.0)
+    assert abs(goal_facing(body, (-5.0, 0.0, 0.0), LIMITS, SOLE)) == pytest.approx(math.pi)
+    assert goal_facing(body, (0.05, 0.0, 1.0), LIMITS, SOLE) == pytest.approx(1.0)
+    assert goal_facing(body, (0.6, 0.4, math.pi / 2), LIMITS, SOLE) == pytest.approx(math.atan2(0.4, 0.6))
+
+
+GOALS = [(1.0, 0.0, 0.0), (0.0, 0.3, 0.0), (-0.5, 0.0, 0.0), (0.6, 0.4, 90 * DEG), (0.0, 0.0, 180 * DEG),
+         (0.5, 0.0, 0.0), (0.0, 0.2, 0.0), (0.3, 0.3, 90 * DEG)]
+
+
+def _to_goal(goal, limits, sole, fy):
+    log = _walk(lambda t: WalkCommand.goal(*goal), 60, limits, sole, fy)
+    done = [i for i, entry in enumerate(log) if entry[3].reached]
+    return log, done
+
+
+@pytest.mark.parametrize("goal", GOALS)
+@pytest.mark.parametrize("model", ["pendulum", "mighty"])
+def test_goal_is_reached_with_ideal_steps(goal, model):
+    """Ideal steps planned toward each goal reach it (feet in their slots) within limits, soles disjoint, then stand."""
+    limits, sole, fy = (LIMITS, SOLE, 0.045) if model == "pendulum" else (MIGHTY_LIMITS, MIGHTY_SOLE, 0.042)
+    log, done = _to_goal(goal, limits, sole, fy)
+    assert done, "the goal was not reached in 60 steps"
+    _, left, right, _ = log[done[0]]
+    assert goal_reached(left, right, goal, limits)
+    body = feet_heading(left, right)
+    assert math.hypot(body.x - goal[0], body.y - goal[1]) <= limits.position_tolerance_m
+    assert abs(angle_difference(body.yaw, goal[2])) <= limits.yaw_tolerance_rad
+    assert all(entry[3].reached and not entry[3].step for entry in log[done[0]:])
+
+
+def test_goal_behind_walks_backward_and_beside_sideways():
+    """(-0.5, 0): backward steps, never turning; (0, 0.3): side steps, never turning; (1, 0): strides of 0.3 m."""
+    for goal in ((-0.5, 0.0, 0.0), (0.0, 0.3, 0.0)):
+        log, done = _to_goal(goal, LIMITS, SOLE, 0.045)
+        assert all(lf.yaw == 0.0 and rf.yaw == 0.0 for _, lf, rf, _ in log[:done[0] + 1])
+    log, _ = _to_goal((-0.5, 0.0, 0.0), LIMITS, SOLE, 0.045)
+    assert all(p.landing_u_m <= 1e-12 for _, _, _, p in log if p.step)
+    log, done = _to_goal((1.0, 0.0, 0.0), LIMITS, SOLE, 0.045)
+    assert [round(p.landing_u_m, 9) for _, _, _, p in log[:3]] == [0.3, 0.3, 0.3]
+    assert done[0] == 5
+
+
+def test_goal_turn_in_place_turns_the_short_way_and_at_the_limit():
+    """(0, 0, 180 deg): the sole turns at most max_yaw_rad per step and the feet end facing the goal's yaw."""
+    log, done = _to_goal((0.0, 0.0, 180 * DEG), LIMITS, SOLE, 0.045)
+    prev = [Pose2(0.0, 0.045, 0.0), Pose2(0.0, -0.045, 0.0)]
+    for _, lf, rf, _ in log[:done[0] + 1]:
+        for a, b in zip(prev, (lf, rf)):
+            assert abs(angle_difference(b.yaw, a.yaw)) <= LIMITS.max_yaw_rad + 1e-12
+        prev = [lf, rf]
+    assert done[0] <= 14
+
+
+def test_plan_step_dispatches_on_the_mode():
+    """plan_step plans toward a goal in goal mode, with the velocity otherwise."""
+    left, right = Pose2(0.0, 0.045, 0.0), Pose2(0.0, -0.045, 0.0)
+    assert plan_step(left, right, False, WalkCommand.goal(1.0, 0.0), 0.4, LIMITS, SOLE) == \
+        plan_goal_step(left, right, False, (1.0, 0.0, 0.0), LIMITS, SOLE)
+    assert plan_step(left, right, False, WalkCommand.velocity(0.1), 0.4, LIMITS, SOLE) == \
+        plan_velocity_step(left, right, False, WalkCommand.velocity(0.1), 0.4, LIMITS, SOLE)
+
+
+def test_lateral_range_grows_with_the_yaw():
+    """The least lateral distance is the disjoint offset of the larger yaw plus the clearance."""
+    least, most = lateral_range(20 * DEG, 0.0, True, LIMITS, SOLE)
+    assert least == pytest.approx(disjoint_lateral_offset(20 * DEG, SOLE, 1.0) + LIMITS.clearance_m)
+    assert most == pytest.approx(LIMITS.stance_width_m + LIMITS.max_sideways_m)
