@@ -136,3 +136,75 @@ def _save(fig, path: Path) -> None:
         atomic_write(Path(path), lambda f: fig.savefig(f, format="png", dpi=110), binary=True)
     finally:
         plt.close(fig)
+
+
+FOOT_COLOURS = {"left": "tab:orange", "right": "tab:purple"}
+"""Footprint colours of :func:`path_figure` (the left and right foot colours of Fig. 10's redraw)."""
+
+
+def path_figure(*, footprints, com_xy, sole, reference_xy=None, goal=None, title: str = "Path (top view)"):
+    """A top view of a walk (matplotlib Figure): footprints, the COM path and its reference, the goal.
+
+    ``footprints``: (foot, x, y, yaw) per footprint, ``foot`` ``"left"`` /
+    ``"right"`` (or 0 / 1), m and rad, world frame (e.g. the initial feet
+    and the touchdowns of ``events.csv``), each drawn as its sole
+    rectangle (``sole``: toe, heel, side in m) turned by its yaw;
+    ``com_xy`` (n, 2) the COM path (black) and ``reference_xy`` (n, 2) the
+    referential COM (red); ``goal`` (x, y[, yaw]) a star with an arrow
+    along its yaw.  Axes in m, equal scale.
+    """
+    import numpy as np
+    from matplotlib.patches import Polygon as PolygonPatch
+
+    from ..core.heading import sole_corners
+
+    fig, ax = plt.subplots(figsize=(7, 7))
+    drawn = set()
+    points = []
+    for foot, x, y, yaw in footprints:
+        name = foot if isinstance(foot, str) else ("left", "right")[int(foot)]
+        corners = sole_corners(float(x), float(y), float(yaw), *sole)
+        points.extend(corners)
+        ax.add_patch(PolygonPatch(corners, closed=True, fill=True, alpha=0.25, lw=1.0,
+                                  facecolor=FOOT_COLOURS[name], edgecolor=FOOT_COLOURS[name],
+                                  label=f"{name} footprints" if name not in drawn else None))
+        drawn.add(name)
+    com = np.asarray(com_xy, dtype=float).reshape(-1, 2)
+    if len(com):
+        ax.plot(com[:, 0], com[:, 1], color="black", lw=1.5, label="COM")
+        points.extend(map(tuple, com))
+    if reference_xy is not None:
+        ref = np.asarray(reference_xy, dtype=float).reshape(-1, 2)
+        ax.plot(ref[:, 0], ref[:, 1], color="red", lw=1.0, ls="--", label="reference COM (eq. 11)")
+        points.extend(map(tuple, ref))
+    if goal is not None:
+        gx, gy = float(goal[0]), float(goal[1])
+        gyaw = float(goal[2]) if len(goal) > 2 else 0.0
+        ax.plot([gx], [gy], marker="*", ms=14, color="tab:green", ls="none", label="goal")
+        length = 0.3 * (sole[0] + sole[1]) + 0.05
+        ax.annotate("", xy=(gx + length * np.cos(gyaw), gy + length * np.sin(gyaw)), xytext=(gx, gy),
+                    arrowprops=dict(arrowstyle="->", color="tab:green", lw=2.0))
+        points.append((gx, gy))
+    if points:
+        p = np.asarray(points, dtype=float)
+        centre = 0.5 * (p.min(axis=0) + p.max(axis=0))
+        half = 0.55 * max(float((p.max(axis=0) - p.min(axis=0)).max()), 0.2)  # a square view, 10 % margin
+        ax.set_xlim(centre[0] - half, centre[0] + half)
+        ax.set_ylim(centre[1] - half, centre[1] + half)
+    ax.set_aspect("equal", adjustable="box")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best", fontsize=8)
+    ax.set_title(title, fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+def save_path_figure(path: Path, *, footprints, com_xy, sole, reference_xy=None, goal=None,
+                     title: str = "Path (top view)") -> Path:
+    """Writes :func:`path_figure` as a PNG at ``path`` atomically (``path.png`` of a run); returns the path."""
+    fig = path_figure(footprints=footprints, com_xy=com_xy, sole=sole, reference_xy=reference_xy, goal=goal,
+                      title=title)
+    _save(fig, Path(path))
+    return Path(path)
