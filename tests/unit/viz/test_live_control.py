@@ -2,6 +2,7 @@
 
 import itertools
 import math
+import time
 
 import numpy as np
 import pytest
@@ -221,3 +222,42 @@ def test_state_lives_in_the_context(meshcat, panel):
     fresh = panel.CreateDefaultContext()
     assert panel.command(fresh) == WalkCommand.stand() and panel.pushes(fresh) == ()
     assert np.asarray(panel.walk_command_output.Eval(sim.get_context()))[1] == pytest.approx(0.2)
+
+
+_CENTRE_OF = """(() => {{ const el = [...document.querySelectorAll({selector})].find(e => e.textContent.trim() === {text!r});
+  if (!el) return null; const r = el.getBoundingClientRect(); return [r.x + r.width / 2, r.y + r.height / 2]; }})()"""
+SLIDER_BLUE = (47, 161, 214)
+"""dat.gui's slider bar colour (#2fa1d6), the controls panel of the Meshcat page."""
+
+
+@pytest.mark.slow
+def test_the_panel_in_a_browser(tmp_path):
+    """In headless Chromium the live page shows the panel; a mouse click on 'push left' and the keys I and W reach it."""
+    from PIL import Image
+
+    from tests.helpers.devtools import Browser
+
+    meshcat = make_meshcat()
+    panel = LiveControlPanel(meshcat, update_period_s=PERIOD)
+    sim = _sim(panel)
+    with Browser(tmp_path / "profile") as browser:
+        browser.open(meshcat.web_url())
+        browser.wait_for("document.querySelectorAll('li.function').length >= 6")
+        browser.click_at(*browser.wait_for(_CENTRE_OF.format(selector="'.close-button'", text="Open Controls")))
+        browser.click_at(*browser.wait_for(_CENTRE_OF.format(selector="'li.function'", text=panel.labels["push_left"])))
+        browser.press_key("KeyI", "i", 73)
+        browser.press_key("KeyW", "w", 87)
+        deadline = time.monotonic() + 30.0  # the page's messages reach Meshcat's thread asynchronously
+        while not (meshcat.GetButtonClicks(panel.labels["push_left"]) == 1
+                   and meshcat.GetButtonClicks(panel.labels["push_forward"]) == 1
+                   and meshcat.GetSliderValue(panel.labels["vx"]) > 0.0) and time.monotonic() < deadline:
+            time.sleep(0.05)
+        png = browser.screenshot(tmp_path / "panel.png")
+    _tick(sim)
+    ctx = sim.get_context()
+    directions = sorted(round(p.direction_deg) % 360 for p in panel.pushes(ctx))
+    assert directions == [0, 90]
+    assert panel.command(ctx) == pytest.approx(WalkCommand.velocity(0.01))
+    image = np.asarray(Image.open(png).convert("RGB")).astype(int)
+    blue = np.all(np.abs(image - np.array(SLIDER_BLUE)) < 12, axis=2)
+    assert blue[:, image.shape[1] // 2:].sum() > 1000  # the sliders' bars, on the right half of the page
