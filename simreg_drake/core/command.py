@@ -239,7 +239,12 @@ class StepLimits(NamedTuple):
     the soles' disjoint clearance (:func:`~simreg_drake.core.heading.disjoint_lateral_offset`
     for the sole's yaw, plus ``clearance_m``) up to ``stance_width_m`` +
     ``max_sideways_m``; the sole yaws at most ``max_yaw_rad`` over its swing
-    and stands at most that much turned from the pivot.
+    and stands at most that much turned from the pivot.  The body frame's
+    move over a step (s of eq. 11) differs from the last step's by at most
+    ``max_stride_change_m`` per axis, so the walk speeds up and brakes over
+    steps instead of stopping dead (the COM cannot).  A long step turns
+    less: the yaw limit falls linearly with the forward step to
+    ``yaw_fraction_at_full_stride`` of it at ``max_forward_m``.
     """
 
     max_forward_m: float = 0.3
@@ -247,6 +252,11 @@ class StepLimits(NamedTuple):
     max_sideways_m: float = 0.1
     """How much wider than ``stance_width_m`` the feet may stand (the leading foot of a side step)."""
     max_yaw_rad: float = math.radians(30.0)
+    max_stride_change_m: float = 0.1
+    """Largest change (m) of the body frame's move from one step to the next, per axis."""
+    yaw_fraction_at_full_stride: float = 0.5
+    """The fraction of ``max_yaw_rad`` a sole may turn in a step of ``max_forward_m`` (linearly up to
+    all of it in place): turning fast while striding fast upsets the COM."""
     stance_width_m: float = 0.09
     """Lateral distance between the feet standing side by side (2 ``foot_y_m``)."""
     clearance_m: float = 0.002
@@ -263,16 +273,18 @@ class StepLimits(NamedTuple):
     @classmethod
     def for_walk(cls, stride_m: float, foot_y_m: float, **overrides) -> "StepLimits":
         """Limits for a walk of the given stride and initial foot spacing: forward ``stride_m``,
-        backward half of it, sideways a third, stance 2 ``foot_y_m``; ``overrides`` replace fields."""
+        backward half of it, sideways and the stride change a third, stance 2 ``foot_y_m``;
+        ``overrides`` replace fields."""
         return cls(max_forward_m=stride_m, max_backward_m=0.5 * stride_m, max_sideways_m=stride_m / 3.0,
-                   stance_width_m=2.0 * foot_y_m)._replace(**overrides)
+                   max_stride_change_m=stride_m / 3.0, stance_width_m=2.0 * foot_y_m)._replace(**overrides)
 
     def validate(self, sole: Sole) -> "StepLimits":
         """Raises ConfigError naming the first field out of its range (the stance must clear the soles)."""
         for field, v in zip(self._fields, self):
             if not _finite(v):
                 raise ConfigError(f"step_limits.{field}: must be a finite number, got {v!r}")
-        for field in ("max_forward_m", "max_backward_m", "stance_width_m", "nominal_step_s", "min_step_s",
+        for field in ("max_forward_m", "max_backward_m", "max_stride_change_m", "stance_width_m",
+                      "nominal_step_s", "min_step_s",
                       "position_tolerance_m", "yaw_tolerance_rad"):
             if not getattr(self, field) > 0.0:
                 raise ConfigError(f"step_limits.{field}: must be > 0, got {getattr(self, field):g}")
@@ -282,6 +294,9 @@ class StepLimits(NamedTuple):
         if not 0.0 < self.max_yaw_rad <= math.radians(45.0):
             raise ConfigError(f"step_limits.max_yaw_rad: must be in (0, {math.radians(45.0):.4f}] rad (45 deg), "
                               f"got {self.max_yaw_rad:g}")
+        if not 0.0 < self.yaw_fraction_at_full_stride <= 1.0:
+            raise ConfigError(f"step_limits.yaw_fraction_at_full_stride: must be in (0, 1], "
+                              f"got {self.yaw_fraction_at_full_stride:g}")
         if not self.min_step_s <= self.max_step_s:
             raise ConfigError(f"step_limits.max_step_s: must be >= min_step_s ({self.min_step_s:g} s), "
                               f"got {self.max_step_s:g}")
@@ -352,13 +367,21 @@ def _clamp(v: float, lo: float, hi: float) -> float:
     return min(max(v, lo), hi)
 
 
-def clamp_landing_yaw(yaw: float, kick0_yaw: float, limits: StepLimits) -> float:
-    """A landing yaw (rad, relative to the pivot) within +-``max_yaw_rad`` of the pivot and of the lift-off yaw.
+def yaw_limit(step_u_m: float, limits: StepLimits) -> float:
+    """The yaw limit (rad) of a step ``step_u_m`` forward or backward: ``max_yaw_rad`` in place, falling
+    linearly to ``yaw_fraction_at_full_stride`` of it at ``max_forward_m``."""
+    f = min(1.0, abs(step_u_m) / limits.max_forward_m)
+    return limits.max_yaw_rad * (1.0 - (1.0 - limits.yaw_fraction_at_full_stride) * f)
+
+
+def clamp_landing_yaw(yaw: float, kick0_yaw: float, limits: StepLimits, step_u_m: float = 0.0) -> float:
+    """A landing yaw (rad, relative to the pivot) within the :func:`yaw_limit` of the pivot and of the
+    lift-off yaw, for a step ``step_u_m`` forward.
 
     The swing's own turn is always kept within the limit; the splay to the
     pivot too, unless the sole lifted off turned more than twice the limit.
     """
-    y = limits.max_yaw_rad
+    y = yaw_limit(step_u_m, limits)
     return _clamp(_clamp(yaw, -y, y), kick0_yaw - y, kick0_yaw + y)
 
 
@@ -376,13 +399,30 @@ def lateral_range(landing_yaw: float, kick0_yaw: float, kicking_left: bool, limi
     return least, max(least, limits.stance_width_m + limits.max_sideways_m)
 
 
-def clamp_landing(rel, kick0_yaw: float, kicking_left: bool, limits: StepLimits, sole: Sole) -> Pose2:
-    """A landing pose relative to the pivot (u, w, yaw) moved into the :class:`StepLimits`."""
-    yaw = clamp_landing_yaw(rel[2], kick0_yaw, limits)
-    u = _clamp(rel[0], -limits.max_backward_m, limits.max_forward_m)
+def clamp_landing(rel, kick0_yaw: float, kicking_left: bool, limits: StepLimits, sole: Sole,
+                  previous=None) -> Pose2:
+    """A landing pose relative to the pivot (u, w, yaw) moved into the :class:`StepLimits`.
+
+    The yaw within :func:`clamp_landing_yaw` (for the body frame's forward
+    move), the forward position within the step's reach, the lateral one
+    within :func:`lateral_range`.  With ``previous`` (the last step's
+    move, :func:`previous_stride`) the body frame's move is also kept
+    within ``max_stride_change_m`` of it, where the reach and the soles'
+    clearance allow: those win.
+    """
     side = _side(kicking_left)
+    half = 0.5 * limits.stance_width_m
+    # The body frame's move of a landing (u, w, yaw): s = (u + side h sin yaw, w - side h (1 + cos yaw)).
+    yaw = clamp_landing_yaw(rel[2], kick0_yaw, limits, rel[0] + side * half * math.sin(rel[2]))
+    u, w = rel[0], rel[1]
+    if previous is not None:
+        d = limits.max_stride_change_m
+        du, dw = side * half * math.sin(yaw), -side * half * (1.0 + math.cos(yaw))
+        u = _clamp(u, previous[0] - d - du, previous[0] + d - du)
+        w = _clamp(w, previous[1] - d - dw, previous[1] + d - dw)
+    u = _clamp(u, -limits.max_backward_m, limits.max_forward_m)
     least, most = lateral_range(yaw, kick0_yaw, kicking_left, limits, sole)
-    return Pose2(u, side * _clamp(side * rel[1], least, most), yaw)
+    return Pose2(u, side * _clamp(side * w, least, most), yaw)
 
 
 def _plan(landing_rel, kicking_left: bool, limits: StepLimits, step: float = 1.0,
@@ -395,14 +435,52 @@ def _plan(landing_rel, kicking_left: bool, limits: StepLimits, step: float = 1.0
                     body_k.y - body_s.y, reached)
 
 
+def previous_stride(pivot, kicking, kicking_left: bool, limits: StepLimits) -> tuple[float, float]:
+    """The body frame's move over the last step (m, in the pivot's frame): from the kicking foot's body
+    frame (that foot pivoted then) to the pivot's.  (0, 0) with the feet side by side."""
+    w = limits.stance_width_m
+    bu, bw = to_heading(pivot, *body_frame(kicking, kicking_left, w)[:2])
+    return -bu, _side(kicking_left) * 0.5 * w - bw
+
+
+def _limit_change(au: float, aw: float, prev, limits: StepLimits) -> tuple[float, float]:
+    d = limits.max_stride_change_m
+    return _clamp(au, prev[0] - d, prev[0] + d), _clamp(aw, prev[1] - d, prev[1] + d)
+
+
+def braking_stride(distance_m: float, limits: StepLimits) -> float:
+    """The longest step (m) from which the walk can still brake to rest within ``distance_m``.
+
+    Braking shortens each step by ``max_stride_change_m`` (delta): from a
+    step s the body travels s + (s - delta) + (s - 2 delta) + ... until
+    the steps reach 0; the largest s whose total is at most the distance.
+    """
+    delta, d = limits.max_stride_change_m, max(0.0, distance_m)
+    n = 0
+    while True:  # s in [n delta, (n + 1) delta): total (n + 1) s - delta n (n + 1) / 2
+        s = (d + delta * n * (n + 1) / 2.0) / (n + 1)
+        if s < (n + 1) * delta:
+            return max(s, n * delta)
+        n += 1
+
+
 def stand_plan(pivot, kicking, kicking_left: bool, limits: StepLimits, sole: Sole, reached: float = 0.0
                ) -> StepPlan:
     """Stop: the kicking foot beside the pivot (same yaw, stance width), a step only if it is not there yet.
 
     The body frame stays (s = 0), so eq. (11) keeps the COM over the pivot
-    during the squaring step.
+    during the squaring step.  After a step longer than
+    ``max_stride_change_m`` the walk first brakes: a straight step that
+    much shorter than the last one.
     """
     kick0 = relative_pose(pivot, kicking)
+    prev = previous_stride(pivot, kicking, kicking_left, limits)
+    if max(abs(prev[0]), abs(prev[1])) > limits.max_stride_change_m + 1e-12:
+        w = limits.stance_width_m
+        au, aw = _limit_change(0.0, 0.0, prev, limits)
+        landing = foot_slot(compose(body_frame(pivot, not kicking_left, w), au, aw, 0.0), kicking_left, w)
+        rel = clamp_landing(relative_pose(pivot, landing), kick0.yaw, kicking_left, limits, sole, prev)
+        return _plan(rel, kicking_left, limits, 1.0, reached)
     rel = clamp_landing((0.0, _side(kicking_left) * limits.stance_width_m, 0.0), kick0.yaw, kicking_left,
                         limits, sole)
     step = 0.0 if poses_close(kicking, compose(pivot, *rel), limits) else 1.0
@@ -429,16 +507,17 @@ def plan_velocity_step(pivot, kicking, kicking_left: bool, command: WalkCommand,
     the limits (:func:`clamp_landing`), and s is what the body frame then
     moves.  A side step of the leading foot (the one on the side of vy)
     also takes the part of the trailing step that the soles' clearance
-    holds back, so the lateral mean speed tracks vy too.  A stop command gives :func:`stand_plan`.  Poses (x, y, yaw) in
-    m and rad, world frame; ``kicking`` is the kicking foot's pose at
-    lift-off.
+    holds back, so the lateral mean speed tracks vy too.  The move differs
+    from the last step's by at most ``max_stride_change_m`` per axis.  A
+    stop command gives :func:`stand_plan`.  Poses (x, y, yaw) in m and rad,
+    world frame; ``kicking`` is the kicking foot's pose at lift-off.
     """
     if command.is_stop:
         return stand_plan(pivot, kicking, kicking_left, limits, sole)
     w = limits.stance_width_m
     t = step_duration(last_step_s, limits)
     kick0 = relative_pose(pivot, kicking)
-    yaw = clamp_landing_yaw(command.wz_radps * t, kick0.yaw, limits)
+    yaw = clamp_landing_yaw(command.wz_radps * t, kick0.yaw, limits, command.vx_mps * t)
     au, aw = arc_displacement(command.vx_mps, command.vy_mps, yaw / t, t)
     side = _side(kicking_left)
     if side * aw > 0.0:
@@ -446,9 +525,11 @@ def plan_velocity_step(pivot, kicking, kicking_left: bool, command: WalkCommand,
         # soles' clearance, so the body frame moves v T per step on average.
         trailing = max(0.0, w - lateral_range(yaw, kick0.yaw, not kicking_left, limits, sole)[0])
         aw += side * max(0.0, abs(aw) - trailing)
+    prev = previous_stride(pivot, kicking, kicking_left, limits)
+    au, aw = _limit_change(au, aw, prev, limits)
     body = body_frame(pivot, not kicking_left, w)
     landing = foot_slot(compose(body, au, aw, yaw), kicking_left, w)
-    rel = clamp_landing(relative_pose(pivot, landing), kick0.yaw, kicking_left, limits, sole)
+    rel = clamp_landing(relative_pose(pivot, landing), kick0.yaw, kicking_left, limits, sole, prev)
     return _plan(rel, kicking_left, limits)
 
 
@@ -466,34 +547,45 @@ def _box_reach(bearing: float, forward: float, backward: float, lateral: float) 
 
 
 def goal_facing(body, goal, limits: StepLimits, sole: Sole) -> float:
-    """The heading (rad, relative to ``body``'s yaw) to turn toward while walking to ``goal``.
+    """The heading (rad, relative to ``body``'s yaw) to turn toward while walking to ``goal``: the first
+    of :func:`goal_strategy`."""
+    return goal_strategy(body, goal, limits, sole)[0]
+
+
+def goal_strategy(body, goal, limits: StepLimits, sole: Sole):
+    """(heading to turn toward, rad relative to ``body``'s yaw; the walking direction) toward ``goal``.
 
     The cheapest in estimated steps of: facing the goal's yaw all along
-    (holonomic steps along the bearing), or facing so that the goal lies
+    (holonomic steps along the bearing; only within ``max_forward_m`` of
+    the goal), or facing so that the goal lies
     straight ahead, behind, to the left or to the right, walking there
     with forward, backward or side steps and turning to the goal's yaw at
     the end.  A step turns the body by about half of ``max_yaw_rad`` in a
     steady turn; a side step reaches ``max_sideways_m`` when it leads and
     the stance width less the disjoint clearance when it trails.  Forward
-    wins ties, then backward, then the sides.
+    wins ties, then backward, then the sides.  The walking direction is
+    None for the holonomic steps, else the direction of the steps in the
+    body frame (rad: 0 forward, pi backward, +-pi/2 leftward / rightward).
     """
     gu, gw = to_heading(body, goal[0], goal[1])
     d = math.hypot(gu, gw)
     to_yaw = angle_difference(goal[2], body[2])
     if d <= limits.max_sideways_m:
-        return to_yaw
+        return to_yaw, None
     turn = 0.5 * limits.max_yaw_rad
     lateral = 0.5 * (limits.max_sideways_m + limits.stance_width_m
                      - disjoint_lateral_offset(0.0, sole) - limits.clearance_m)
     bearing = math.atan2(gw, gu)
-    best, best_cost = to_yaw, max(d / _box_reach(bearing, limits.max_forward_m, limits.max_backward_m, lateral),
-                                  abs(to_yaw) / turn)
+    best, best_cost = (to_yaw, None), math.inf
+    if d <= limits.max_forward_m:  # holonomic steps only near the goal: crabbing at speed upsets the COM
+        best_cost = max(d / _box_reach(bearing, limits.max_forward_m, limits.max_backward_m, lateral),
+                        abs(to_yaw) / turn)
     for alpha, reach in ((0.0, limits.max_forward_m), (math.pi, limits.max_backward_m),
                          (0.5 * math.pi, lateral), (-0.5 * math.pi, lateral)):
         face = angle_difference(bearing, alpha)
         cost = max(d / reach, abs(face) / turn) + abs(angle_difference(to_yaw, face)) / turn
         if cost < best_cost - 1e-9:
-            best, best_cost = face, cost
+            best, best_cost = (face, alpha), cost
     return best
 
 
@@ -503,12 +595,19 @@ def plan_goal_step(pivot, kicking, kicking_left: bool, goal, limits: StepLimits,
     * Both feet in their goal slots (:func:`goal_reached`): no step,
       ``reached`` = 1.
     * The kicking foot's goal slot within reach of the pivot (the
-      :class:`StepLimits`): it lands there (the final steps: this one, and
-      the other foot's into its slot).
-    * Otherwise the body frame turns toward :func:`goal_facing` (bounded)
-      and moves toward the goal, the move scaled into the box of one step
-      in the body frame; the kicking foot lands in its slot of the moved
-      body frame, moved into the limits.
+      :class:`StepLimits`, and a move of the body frame within
+      ``max_stride_change_m`` of the last step's and of 0, the move of the
+      step after it): it lands there (the final steps: this one, and the
+      other foot's into its slot).
+    * Otherwise the body frame turns toward :func:`goal_strategy`'s
+      heading (bounded) and moves toward the goal: along the body frame's
+      own axis of the chosen walking direction (forward, backward or
+      sideways: the turn takes out the rest, no crab walk at speed), or
+      straight at the goal for holonomic steps; the move scaled into the
+      box of one step and to :func:`braking_stride` of the distance (so the
+      walk brakes in time), then within ``max_stride_change_m`` of the last
+      step's; the kicking foot lands in its slot of the moved body frame,
+      moved into the limits.
 
     Poses (x, y, yaw) in m and rad, world frame; ``kicking`` is the kicking
     foot's pose at lift-off.
@@ -518,14 +617,22 @@ def plan_goal_step(pivot, kicking, kicking_left: bool, goal, limits: StepLimits,
     if poses_close(pivot, s_slot, limits) and poses_close(kicking, k_slot, limits):
         return stand_plan(pivot, kicking, kicking_left, limits, sole, reached=1.0)._replace(step=0.0)
     kick0 = relative_pose(pivot, kicking)
+    prev = previous_stride(pivot, kicking, kicking_left, limits)
     final = relative_pose(pivot, k_slot)
-    rel = clamp_landing(final, kick0.yaw, kicking_left, limits, sole)
+    rel = clamp_landing(final, kick0.yaw, kicking_left, limits, sole, prev)
+    plan = _plan(final, kicking_left, limits)
     if (abs(rel.x - final.x) <= 1e-12 and abs(rel.y - final.y) <= 1e-12
-            and abs(angle_difference(rel.yaw, final.yaw)) <= 1e-12):
-        return _plan(final, kicking_left, limits)
+            and abs(angle_difference(rel.yaw, final.yaw)) <= 1e-12
+            and max(abs(plan.stride_u_m), abs(plan.stride_w_m)) <= limits.max_stride_change_m + 1e-12):
+        return plan  # the other foot's step into its slot then moves the body frame by 0: brakable
     body = body_frame(pivot, not kicking_left, w)
-    yaw = clamp_landing_yaw(goal_facing(body, goal, limits, sole), kick0.yaw, limits)
+    face, alpha = goal_strategy(body, goal, limits, sole)
     gu, gw = to_heading(body, goal[0], goal[1])
+    if alpha is not None:  # along the walking direction's own axis, never away from the goal
+        if abs(math.sin(alpha)) < 0.5:
+            gu, gw = (max(gu, 0.0) if math.cos(alpha) > 0.0 else min(gu, 0.0)), 0.0
+        else:
+            gu, gw = 0.0, (max(gw, 0.0) if math.sin(alpha) > 0.0 else min(gw, 0.0))
     scale = 1.0
     if gu > limits.max_forward_m:
         scale = limits.max_forward_m / gu
@@ -533,8 +640,13 @@ def plan_goal_step(pivot, kicking, kicking_left: bool, goal, limits: StepLimits,
         scale = limits.max_backward_m / -gu
     if abs(gw) > limits.max_sideways_m:
         scale = min(scale, limits.max_sideways_m / abs(gw))
-    landing = foot_slot(compose(body, scale * gu, scale * gw, yaw), kicking_left, w)
-    rel = clamp_landing(relative_pose(pivot, landing), kick0.yaw, kicking_left, limits, sole)
+    d = math.hypot(gu, gw)
+    if scale * d > 0.0:
+        scale = min(scale, braking_stride(d, limits) / d)
+    au, aw = _limit_change(scale * gu, scale * gw, prev, limits)
+    yaw = clamp_landing_yaw(face, kick0.yaw, limits, au)
+    landing = foot_slot(compose(body, au, aw, yaw), kicking_left, w)
+    rel = clamp_landing(relative_pose(pivot, landing), kick0.yaw, kicking_left, limits, sole, prev)
     return _plan(rel, kicking_left, limits)
 
 

@@ -7,10 +7,11 @@ import pytest
 
 from simreg_drake.config import WalkConfig
 from simreg_drake.core.command import (GOAL, VELOCITY, WALK_COMMAND_SIZE, StepLimits, StepPlan, TimedCommand,
-                                       WalkCommand, attach_option_values, body_frame, clamp_landing, command_at,
-                                       command_schedule, foot_slot, goal_facing, goal_reached, lateral_range,
-                                       parse_command, parse_goal, plan_goal_step, plan_step, plan_velocity_step,
-                                       step_duration)
+                                       WalkCommand, attach_option_values, body_frame, braking_stride, clamp_landing,
+                                       clamp_landing_yaw, command_at, command_schedule, foot_slot, goal_facing,
+                                       goal_reached, goal_strategy, lateral_range, parse_command, parse_goal,
+                                       plan_goal_step, plan_step, plan_velocity_step, previous_stride,
+                                       step_duration, yaw_limit)
 from simreg_drake.core.heading import (Pose2, angle_difference, disjoint_lateral_offset, feet_heading,
                                        relative_pose, rotated_sole_polygon, separating_gap, to_heading)
 from simreg_drake.errors import ConfigError
@@ -18,6 +19,7 @@ from simreg_drake.errors import ConfigError
 CFG = WalkConfig().validate()
 SOLE = CFG.sole
 LIMITS = StepLimits.for_walk(CFG.stride_m, CFG.foot_y_m).validate(SOLE)
+LIMITS_ANY_CHANGE = LIMITS._replace(max_stride_change_m=10.0)
 MIGHTY_SOLE = (0.0564, 0.0426, 0.036)  # models.mighty_replay.mighty_walk_config(): sole, stride 0.1, foot_y 0.042
 MIGHTY_LIMITS = StepLimits.for_walk(0.1, 0.042).validate(MIGHTY_SOLE)
 DEG = math.pi / 180.0
@@ -151,15 +153,24 @@ def _within_limits(pivot, landing, kick0, kicking_left, limits, sole):
 
 
 def test_velocity_step_of_the_papers_stride():
-    """0.75 m/s over a 0.4 s step from the initial stance: the right foot lands 0.3 m ahead, s = (0.3, 0)."""
-    left, right = Pose2(0.0, 0.045, 0.0), Pose2(0.0, -0.045, 0.0)
+    """0.75 m/s over a 0.4 s step after a 0.3 m step: the right foot lands 0.3 m ahead of the left, s = (0.3, 0)."""
+    left, right = Pose2(0.3, 0.045, 0.0), Pose2(0.0, -0.045, 0.0)
+    assert previous_stride(left, right, False, LIMITS) == pytest.approx((0.3, 0.0))
     plan = plan_velocity_step(left, right, False, WalkCommand.velocity(0.75), 0.4, LIMITS, SOLE)
-    assert plan == pytest.approx(StepPlan(1.0, 0.3, -0.09, 0.0, 0.3, 0.0, 0.0))
-    assert plan.landing_pose(left) == pytest.approx((0.3, -0.045, 0.0))
+    assert tuple(plan) == pytest.approx((1.0, 0.3, -0.09, 0.0, 0.3, 0.0, 0.0))
+    assert plan.landing_pose(left) == pytest.approx((0.6, -0.045, 0.0))
+
+
+def test_velocity_step_from_rest_speeds_up_over_steps():
+    """From standing the body moves at most max_stride_change_m in the first step, then that much more each step."""
+    log = _walk(lambda t: WalkCommand.velocity(0.75), 4)
+    strides = [round(p.stride_u_m, 9) for _, _, _, p in log]
+    assert strides == [0.1, 0.2, 0.3, 0.3]
 
 
 def test_velocity_step_is_bounded():
     """A command beyond the limits is held to them: forward, backward, sideways and in yaw."""
+    LIMITS = LIMITS_ANY_CHANGE
     left, right = Pose2(0.0, 0.045, 0.0), Pose2(0.0, -0.045, 0.0)
     fast = plan_velocity_step(left, right, False, WalkCommand.velocity(1.0), 0.4, LIMITS, SOLE)
     assert fast.landing_u_m == pytest.approx(0.3)
@@ -181,9 +192,20 @@ def test_velocity_step_duration_defaults_and_bounds():
     assert a.stride_u_m == pytest.approx(0.1)
 
 
+def test_stop_after_a_long_step_brakes_first():
+    """A stop right after a 0.3 m step takes a 0.2 m step straight ahead (braking), not a square-up."""
+    pivot, kick = Pose2(0.3, -0.045, 0.0), Pose2(0.0, 0.045, 0.0)
+    plan = plan_velocity_step(pivot, kick, True, WalkCommand.stand(), 0.4, LIMITS, SOLE)
+    assert plan.step == 1.0 and plan.stride_u_m == pytest.approx(0.2) and plan.landing_yaw_rad == 0.0
+    log = _walk(lambda t: WalkCommand.velocity(0.75) if t < 2.0 else WalkCommand.stand(), 14)
+    strides = [round(p.stride_u_m, 9) for t, _, _, p in log if t > 2.0 and p.step]
+    assert strides[:3] == [0.2, 0.1, 0.0] and strides[-1] == 0.0
+    assert not log[-1][3].step
+
+
 def test_stop_squares_the_feet_then_stands():
-    """A stop puts the kicking foot beside the pivot (s = 0); once there, no step."""
-    pivot, kick = Pose2(0.3, -0.045, 0.1), Pose2(0.05, 0.06, 0.0)
+    """A stop after a short step puts the kicking foot beside the pivot (s = 0); once there, no step."""
+    pivot, kick = Pose2(0.05, -0.045, 0.1), Pose2(0.0, 0.06, 0.0)
     plan = plan_velocity_step(pivot, kick, True, WalkCommand.stand(), 0.4, LIMITS, SOLE)
     assert plan.step == 1.0 and (plan.stride_u_m, plan.stride_w_m) == (0.0, 0.0)
     assert (plan.landing_u_m, plan.landing_w_m, plan.landing_yaw_rad) == pytest.approx((0.0, 0.09, 0.0))
@@ -192,7 +214,10 @@ def test_stop_squares_the_feet_then_stands():
 
 
 def _walk(command_at_t, n_steps, limits=LIMITS, sole=SOLE, fy=0.045, step_s=0.4):
-    """Ideal steps (each lands where planned, every step_s): returns [(t, left, right, plan)] after each."""
+    """Ideal steps (each lands where planned, every step_s): returns [(t, left, right, plan)] after each.
+
+    Every step is checked: within the limits, soles disjoint, its s within max_stride_change_m of the last
+    (unless the reach or the soles' clearance holds it, which win)."""
     feet = [Pose2(0.0, fy, 0.0), Pose2(0.0, -fy, 0.0)]
     kick, t, log = 1, 0.0, []
     for _ in range(n_steps):
@@ -201,6 +226,14 @@ def _walk(command_at_t, n_steps, limits=LIMITS, sole=SOLE, fy=0.045, step_s=0.4)
         if plan.step:
             landing = plan.landing_pose(feet[pivot])
             _within_limits(feet[pivot], landing, feet[kick], kick == 0, limits, sole)
+            prev = previous_stride(feet[pivot], feet[kick], kick == 0, limits)
+            k0 = relative_pose(feet[pivot], feet[kick]).yaw
+            least, most = lateral_range(plan.landing_yaw_rad, k0, kick == 0, limits, sole)
+            side = 1.0 if kick == 0 else -1.0
+            on_reach = plan.landing_u_m in (limits.max_forward_m, -limits.max_backward_m)
+            on_clearance = abs(side * plan.landing_w_m - least) < 1e-12 or abs(side * plan.landing_w_m - most) < 1e-12
+            assert abs(plan.stride_u_m - prev[0]) <= limits.max_stride_change_m + 1e-9 or on_reach
+            assert abs(plan.stride_w_m - prev[1]) <= limits.max_stride_change_m + 1e-9 or on_clearance
             feet[kick] = landing
         t += step_s
         log.append((t, feet[0], feet[1], plan))
@@ -283,8 +316,9 @@ def test_goal_behind_walks_backward_and_beside_sideways():
     log, _ = _to_goal((-0.5, 0.0, 0.0), LIMITS, SOLE, 0.045)
     assert all(p.landing_u_m <= 1e-12 for _, _, _, p in log if p.step)
     log, done = _to_goal((1.0, 0.0, 0.0), LIMITS, SOLE, 0.045)
-    assert [round(p.landing_u_m, 9) for _, _, _, p in log[:3]] == [0.3, 0.3, 0.3]
-    assert done[0] == 5
+    strides = [round(p.stride_u_m, 9) for _, _, _, p in log[:done[0]]]
+    assert strides[:3] == [0.1, 0.2, 0.3] and max(strides) == 0.3
+    assert sum(strides) == pytest.approx(1.0) and all(s >= 0.0 for s in strides)
 
 
 def test_goal_turn_in_place_turns_the_short_way_and_at_the_limit():
@@ -305,6 +339,36 @@ def test_plan_step_dispatches_on_the_mode():
         plan_goal_step(left, right, False, (1.0, 0.0, 0.0), LIMITS, SOLE)
     assert plan_step(left, right, False, WalkCommand.velocity(0.1), 0.4, LIMITS, SOLE) == \
         plan_velocity_step(left, right, False, WalkCommand.velocity(0.1), 0.4, LIMITS, SOLE)
+
+
+def test_braking_stride_brakes_within_the_distance():
+    """The longest step that can still brake by max_stride_change_m a step within a distance, by hand."""
+    assert braking_stride(0.05, LIMITS) == pytest.approx(0.05)       # one step of 0.05, then 0
+    assert braking_stride(0.3, LIMITS) == pytest.approx(0.2)         # 0.2 + 0.1
+    assert braking_stride(0.6, LIMITS) == pytest.approx(0.3)         # 0.3 + 0.2 + 0.1
+    assert braking_stride(0.0, LIMITS) == 0.0
+    for d in (0.07, 0.25, 0.61, 1.7):
+        s, total = braking_stride(d, LIMITS), 0.0
+        k = s
+        while k > 1e-12:
+            total, k = total + k, k - LIMITS.max_stride_change_m
+        assert total <= d + 1e-12
+
+
+def test_yaw_limit_falls_with_the_stride():
+    """The full yaw limit in place, the configured fraction of it at the full forward stride."""
+    assert yaw_limit(0.0, LIMITS) == LIMITS.max_yaw_rad
+    assert yaw_limit(0.3, LIMITS) == pytest.approx(0.5 * LIMITS.max_yaw_rad)
+    assert yaw_limit(-0.15, LIMITS) == pytest.approx(0.75 * LIMITS.max_yaw_rad)
+    assert clamp_landing_yaw(1.0, 0.0, LIMITS, 0.3) == pytest.approx(0.5 * LIMITS.max_yaw_rad)
+
+
+def test_goal_strategy_is_holonomic_only_near():
+    """Far goals are walked to along one axis (no crab walk); within max_forward_m, holonomically."""
+    body = Pose2(0.0, 0.0, 0.0)
+    assert goal_strategy(body, (0.6, 0.4, math.pi / 2), LIMITS, SOLE)[1] == 0.0
+    assert goal_strategy(body, (-0.5, 0.0, 0.0), LIMITS, SOLE)[1] == pytest.approx(math.pi)
+    assert goal_strategy(body, (0.2, 0.1, 0.0), LIMITS, SOLE)[1] is None
 
 
 def test_lateral_range_grows_with_the_yaw():
