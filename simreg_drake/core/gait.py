@@ -15,6 +15,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from .heading import Pose2, posed_support_region
 from .polygon import convex_hull, polygon_edges, sole_polygon
 
 DOUBLE, SINGLE = 0.0, 1.0
@@ -60,6 +61,27 @@ class GaitState(NamedTuple):
     capture: float = 0.0
     """Beyond the paper: 1 while the swing under way was started by the recovery rule (it goes for the
     capture point and lands once the support covers it)."""
+    # --- walk-anywhere (docs/walk_anywhere.md); all 0 in the paper's straight walk ---
+    commanded: float = 0.0
+    """1 when a ``walk_command`` drives the walk (the realigned rules of walk-anywhere), 0 for the paper."""
+    left_yaw: float = 0.0
+    """The left sole's yaw (rad, from +x toward +y) where it stands; kept continuous, never wrapped."""
+    right_yaw: float = 0.0
+    """The right sole's yaw (rad)."""
+    kick0_yaw: float = 0.0
+    """The kicking sole's yaw at lift-off (rad)."""
+    landing_x: float = 0.0
+    """Walk-anywhere: the planned landing pose of the swing under way (m, m, rad)."""
+    landing_y: float = 0.0
+    landing_yaw: float = 0.0
+    stride_u: float = 0.0
+    """Walk-anywhere: eq. (11)'s s of this step in the pivot's heading frame (m): forward ..."""
+    stride_w: float = 0.0
+    """... and leftward (the lateral part of a leading side step dropped)."""
+    t_touchdown: float = 0.0
+    """Walk-anywhere: time of the last touchdown (s)."""
+    last_step_s: float = 0.0
+    """Walk-anywhere: the last step's duration, touchdown to touchdown (s; 0 before the first)."""
 
     @property
     def is_single(self) -> bool:
@@ -91,7 +113,32 @@ class GaitState(NamedTuple):
     def support(self) -> "Support":
         """The :class:`Support` of this state."""
         left, right = self.grounded()
-        return Support(self.left_x, self.left_y, self.right_x, self.right_y, float(left), float(right))
+        return Support(self.left_x, self.left_y, self.right_x, self.right_y, float(left), float(right),
+                       self.left_yaw, self.right_yaw)
+
+    @property
+    def is_commanded(self) -> bool:
+        return self.commanded > 0.5
+
+    def foot_pose(self, foot: int) -> Pose2:
+        """Standing pose (x, y, yaw) of foot :data:`LEFT` or :data:`RIGHT` (m, m, rad)."""
+        if foot == LEFT:
+            return Pose2(self.left_x, self.left_y, self.left_yaw)
+        return Pose2(self.right_x, self.right_y, self.right_yaw)
+
+    @property
+    def kick0_pose(self) -> Pose2:
+        return Pose2(self.kick0_x, self.kick0_y, self.kick0_yaw)
+
+    @property
+    def landing_pose(self) -> Pose2:
+        return Pose2(self.landing_x, self.landing_y, self.landing_yaw)
+
+    def with_pose(self, foot: int, pose) -> "GaitState":
+        """A copy with foot ``foot`` standing at ``pose`` (x, y, yaw)."""
+        if foot == LEFT:
+            return self._replace(left_x=pose[0], left_y=pose[1], left_yaw=pose[2])
+        return self._replace(right_x=pose[0], right_y=pose[1], right_yaw=pose[2])
 
     def support_label(self) -> str:
         """'double', 'left' or 'right': the soles on the ground."""
@@ -119,6 +166,14 @@ class Support(NamedTuple):
     right_y: float
     left_down: float
     right_down: float
+    left_yaw: float = 0.0
+    """The soles' yaws (rad); 0 in the paper's straight walk."""
+    right_yaw: float = 0.0
+
+    def foot_pose(self, foot: int) -> Pose2:
+        if foot == LEFT:
+            return Pose2(self.left_x, self.left_y, self.left_yaw)
+        return Pose2(self.right_x, self.right_y, self.right_yaw)
 
     def foot_xy(self, foot: int) -> tuple[float, float]:
         return (self.left_x, self.left_y) if foot == LEFT else (self.right_x, self.right_y)
@@ -134,6 +189,9 @@ SUPPORT_SIZE = len(Support._fields)
 def support_region(support, toe: float, heel: float, side: float) -> np.ndarray:
     """Convex hull (CCW, (n, 2), m) of the soles on the ground of a ``support`` vector (:class:`Support`)."""
     s = Support(*support)
+    if s.left_yaw != 0.0 or s.right_yaw != 0.0:  # turned soles (walk-anywhere); at yaw 0 the paper's code
+        return posed_support_region(s.foot_pose(LEFT), s.foot_pose(RIGHT), s.left_down > 0.5, s.right_down > 0.5,
+                                    (toe, heel, side))
     corners = []
     if s.left_down > 0.5:
         corners.append(sole_polygon((s.left_x, s.left_y), toe, heel, side))
