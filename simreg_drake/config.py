@@ -124,6 +124,44 @@ class FullBodyConfig:
 
 
 @dataclass
+class WalkAnywhereConfig:
+    """Walk-anywhere (docs/walk_anywhere.md): the walk goes where a ``walk_command`` tells it.
+
+    Inactive unless ``enabled`` or a command source is given (``walk --goal``,
+    ``--command``, ``--interactive``): the paper's straight walk is untouched.
+    Step limits: :meth:`WalkConfig.step_limits`
+    (:class:`~simreg_drake.core.command.StepLimits` for the walk's stride).
+    """
+
+    enabled: bool = False
+    """Build the controller with the ``walk_command`` input port (exported by the Diagram when no source
+    is given), so a joystick or a planner can drive the walk."""
+    max_yaw_deg: float = 30.0
+    """The most a sole turns in one swing, and stands turned from the other (deg, (0, 45])."""
+    clearance_m: float = 0.002
+    """Least gap (m) the step planner leaves between the two soles beyond touching."""
+    target_beyond: float = 0.05
+    """The kicking foot aims this fraction of its step beyond the planned landing, so the filtered foot
+    crosses theta = 1 instead of creeping up to it ([0, 0.5])."""
+    iota_deadband_m2: float = 1e-6
+    """Eq. (7)'s iota within this below 0 counts as 0 (a COM at rest does not step; m^2, [0, 1e-3])."""
+    replan_before_theta: float = 0.5
+    """The landing of the swing under way follows the command until this swing progress ([0, 1])."""
+
+    def validate(self) -> "WalkAnywhereConfig":
+        if not isinstance(self.enabled, bool):
+            raise ConfigError(f"walk_anywhere.enabled: must be true or false, got {self.enabled!r}")
+        for name, lo, hi in (("max_yaw_deg", 0.0, 45.0), ("clearance_m", 0.0, 0.05),
+                             ("target_beyond", 0.0, 0.5), ("iota_deadband_m2", 0.0, 1e-3),
+                             ("replan_before_theta", 0.0, 1.0)):
+            v = getattr(self, name)
+            if not _finite(v) or not lo <= v <= hi or (name == "max_yaw_deg" and v == 0.0):
+                bracket = "(" if name == "max_yaw_deg" else "["
+                raise ConfigError(f"walk_anywhere.{name}: must be in {bracket}{lo:g}, {hi:g}], got {v!r}")
+        return self
+
+
+@dataclass
 class WalkConfig:
     """All parameters of the simulated-regulator walk (section IV defaults)."""
 
@@ -243,6 +281,9 @@ class WalkConfig:
 
     # --- full-body dynamics (--model mighty-dynamic only) ---
     full_body: FullBodyConfig = field(default_factory=FullBodyConfig)
+
+    # --- walk-anywhere (goals, velocity commands, turning) ---
+    walk_anywhere: WalkAnywhereConfig = field(default_factory=WalkAnywhereConfig)
 
     # --- sampling ---
     control_period_s: float = 0.001
@@ -388,7 +429,19 @@ class WalkConfig:
         if not isinstance(self.full_body, FullBodyConfig):
             raise ConfigError(f"full_body: must be a mapping of FullBodyConfig fields, got {self.full_body!r}")
         self.full_body.validate()
+        if not isinstance(self.walk_anywhere, WalkAnywhereConfig):
+            raise ConfigError(f"walk_anywhere: must be a mapping of WalkAnywhereConfig fields, "
+                              f"got {self.walk_anywhere!r}")
+        self.walk_anywhere.validate()
         return self
+
+    def step_limits(self):
+        """Walk-anywhere's :class:`~simreg_drake.core.command.StepLimits` for this walk's stride and stance
+        (``StepLimits.for_walk``) with ``walk_anywhere``'s yaw limit and clearance, validated."""
+        from .core.command import StepLimits
+        w = self.walk_anywhere
+        return StepLimits.for_walk(self.stride_m, self.foot_y_m, max_yaw_rad=math.radians(w.max_yaw_deg),
+                                   clearance_m=w.clearance_m).validate(self.sole)
 
     def with_overrides(self, **kwargs) -> "WalkConfig":
         """A validated copy with the given fields replaced."""
@@ -488,6 +541,8 @@ def load_config_text(text: str, source: str = "<string>", defaults: WalkConfig |
     _check_keys(data, WalkConfig, source)
     if isinstance(data.get("full_body"), dict):
         _check_keys(data["full_body"], FullBodyConfig, source, prefix="full_body.")
+    if isinstance(data.get("walk_anywhere"), dict):
+        _check_keys(data["walk_anywhere"], WalkAnywhereConfig, source, prefix="walk_anywhere.")
     fields = {f.name: f for f in dataclasses.fields(WalkConfig)}
     for key, value in data.items():
         # Load field by field so a wrong type names its field.

@@ -3,7 +3,7 @@
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from ..core.regulator import regulator_gains, zmp_rate
+from ..core.regulator import realigned_zmp_rate, regulator_gains, zmp_rate
 from ..errors import ConfigError
 
 
@@ -41,6 +41,13 @@ class SimulatedRegulator(LeafSystem):
     transition's: the desired ZMP at a touchdown, or its new value at an
     adaptive-stepping transfer lift-off), else the desired ZMP.
 
+    Walk-anywhere: with the optional ``heading`` (rad) connected, eq. (5)
+    is evaluated in the frame realigned with it ("x- and y-axes are again
+    realigned with respect to the moving direction", section III): the x
+    gains act along the heading, the y gains across it; the errors are
+    turned into that frame and the rate turned back.  The simulated ZMP
+    stays a world-frame state, continuous when the frame turns.
+
     .. pydrake_system::
 
         name: SimulatedRegulator
@@ -50,6 +57,7 @@ class SimulatedRegulator(LeafSystem):
         - desired_zmp
         - touchdown
         - zmp_reset (optional)
+        - heading (optional)
         output_ports:
         - simulated_zmp
     """
@@ -67,6 +75,7 @@ class SimulatedRegulator(LeafSystem):
         self.desired_zmp_input = self.DeclareVectorInputPort("desired_zmp", 2)
         self.touchdown_input = self.DeclareVectorInputPort("touchdown", 1)
         self.zmp_reset_input = self.DeclareVectorInputPort("zmp_reset", 2)
+        self.heading_input = self.DeclareVectorInputPort("heading", 1)
         self._zmp_index = self.DeclareDiscreteState(BasicVector(np.asarray(initial_zmp_m, float)))
         self.simulated_zmp_output = self.DeclareStateOutputPort("simulated_zmp", self._zmp_index)
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
@@ -87,5 +96,10 @@ class SimulatedRegulator(LeafSystem):
             x, y, vx, vy = self.com_state_input.Eval(context).tolist()
             rx, ry = self.reference_com_input.Eval(context).tolist()
             T = self._period
-            new = (zx + T * zmp_rate(self._kx, rx, x, vx, zx), zy + T * zmp_rate(self._ky, ry, y, vy, zy))
+            if self.heading_input.HasValue(context):
+                rate = realigned_zmp_rate(self._kx, self._ky, self.heading_input.Eval(context)[0],
+                                          (x, y, vx, vy), (rx, ry), (zx, zy))
+                new = (zx + T * rate[0], zy + T * rate[1])
+            else:
+                new = (zx + T * zmp_rate(self._kx, rx, x, vx, zx), zy + T * zmp_rate(self._ky, ry, y, vy, zy))
         discrete_state.get_mutable_vector(self._zmp_index).SetFromVector(new)

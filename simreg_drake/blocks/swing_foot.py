@@ -3,6 +3,7 @@
 from pydrake.systems.framework import LeafSystem
 
 from ..core.gait import GAIT_STATE_SIZE, GaitState
+from ..core.heading import Pose2, pose_swing_progress
 from ..core.swing import swing_height_function, swing_progress
 
 
@@ -18,25 +19,53 @@ class SwingFootTrajectory(LeafSystem):
     radius around p_K0 (Fig. 7).  Beyond the paper, ``profile`` ``box``
     (:func:`~simreg_drake.core.swing.box_swing_height`) for the full body.
 
+    Walk-anywhere (a gait state with ``commanded`` = 1): theta is eq. (10)
+    with yaw toward the planned landing pose
+    (:func:`~simreg_drake.core.heading.pose_swing_progress`, the yaw
+    weighted by ``yaw_length_m``), the kicking sole's yaw from the optional
+    ``filtered_foot_yaws`` (rad, left, right).  ``foot_yaws`` (rad): the
+    standing soles' yaws of the gait state, the kicking sole's filtered yaw
+    (0 in the paper's walk).
+
     .. pydrake_system::
 
         name: SwingFootTrajectory
         input_ports:
         - gait_state
         - filtered_foot_positions
+        - filtered_foot_yaws (optional)
         output_ports:
         - foot_positions
+        - foot_yaws
     """
 
-    def __init__(self, swing_height_m: float, profile: str = "ellipse"):
+    def __init__(self, swing_height_m: float, profile: str = "ellipse", yaw_length_m: float = 0.0475):
         super().__init__()
         self._h = float(swing_height_m)
         self._height = swing_height_function(profile)
+        self._yaw_length = float(yaw_length_m)
         self.gait_state_input = self.DeclareVectorInputPort("gait_state", GAIT_STATE_SIZE)
         self.filtered_foot_positions_input = self.DeclareVectorInputPort("filtered_foot_positions", 4)
+        self.filtered_foot_yaws_input = self.DeclareVectorInputPort("filtered_foot_yaws", 2)
+        inputs = {p.ticket() for p in (self.gait_state_input, self.filtered_foot_positions_input,
+                                       self.filtered_foot_yaws_input)}
         self.foot_positions_output = self.DeclareVectorOutputPort(
-            "foot_positions", 6, self._calc_foot_positions,
-            prerequisites_of_calc={self.gait_state_input.ticket(), self.filtered_foot_positions_input.ticket()})
+            "foot_positions", 6, self._calc_foot_positions, prerequisites_of_calc=inputs)
+        self.foot_yaws_output = self.DeclareVectorOutputPort(
+            "foot_yaws", 2, self._calc_foot_yaws,
+            prerequisites_of_calc={self.gait_state_input.ticket(), self.filtered_foot_yaws_input.ticket()})
+
+    def _kicking_yaw(self, g: GaitState, context) -> float:
+        if not self.filtered_foot_yaws_input.HasValue(context):
+            return g.kick0_yaw
+        return self.filtered_foot_yaws_input.Eval(context)[g.kicking_foot]
+
+    def _calc_foot_yaws(self, context, output):
+        g = GaitState(*self.gait_state_input.Eval(context).tolist())
+        yaws = [g.left_yaw, g.right_yaw]
+        if g.is_single:
+            yaws[g.kicking_foot] = self._kicking_yaw(g, context)
+        output.SetFromVector(yaws)
 
     def _calc_foot_positions(self, context, output):
         g = GaitState(*self.gait_state_input.Eval(context).tolist())
@@ -45,7 +74,11 @@ class SwingFootTrajectory(LeafSystem):
             k = g.kicking_foot
             feet = self.filtered_foot_positions_input.Eval(context).tolist()
             p = feet[2 * k:2 * k + 2]
-            theta = swing_progress(p, g.kick0_xy, g.radius)
+            if g.is_commanded:
+                foot = Pose2(p[0], p[1], self._kicking_yaw(g, context))
+                theta = pose_swing_progress(foot, g.kick0_pose, g.landing_pose, self._yaw_length)
+            else:
+                theta = swing_progress(p, g.kick0_xy, g.radius)
             out[3 * k:3 * k + 2] = p
             out[3 * k + 2] = self._height(theta, self._h)
         output.SetFromVector(out)

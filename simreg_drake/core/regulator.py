@@ -4,6 +4,8 @@ One axis at a time (x and y are isomorphic, eq. 1-2): state [x, xdot, x_Z]
 (m, m/s, m), input u = d/dt x_Z (m/s).
 """
 
+import math
+
 import numpy as np
 
 
@@ -28,3 +30,20 @@ def regulator_gains(omega2: float, poles) -> np.ndarray:
 def zmp_rate(k, ref: float, com: float, comdot: float, zmp_sim: float) -> float:
     """Eq. (5) for one axis with ref_x = [ref, 0, ref]: the simulated ZMP rate (m/s)."""
     return k[0] * (ref - com) - k[1] * comdot + k[2] * (ref - zmp_sim)
+
+
+def realigned_zmp_rate(gains_x, gains_y, heading_rad: float, com_state, reference_com, zmp_sim) -> tuple:
+    """Eq. (5) in the frame realigned with ``heading_rad``: the simulated ZMP's rate (m/s, world x/y).
+
+    The COM's error, its velocity and the ZMP's error are turned into the
+    heading frame (u along the heading, w to its left), the x gains act on
+    u and the y gains on w, and the rate is turned back.  At heading 0 it
+    is eq. (5) per world axis.
+    """
+    x, y, vx, vy = com_state
+    c, s = math.cos(heading_rad), math.sin(heading_rad)
+    ex, ey = reference_com[0] - x, reference_com[1] - y
+    zx, zy = reference_com[0] - zmp_sim[0], reference_com[1] - zmp_sim[1]
+    ru = gains_x[0] * (c * ex + s * ey) - gains_x[1] * (c * vx + s * vy) + gains_x[2] * (c * zx + s * zy)
+    rw = gains_y[0] * (-s * ex + c * ey) - gains_y[1] * (-s * vx + c * vy) + gains_y[2] * (-s * zx + c * zy)
+    return c * ru - s * rw, s * ru + c * rw

@@ -1,8 +1,9 @@
 """The controller of the paper's Fig. 8: its blocks added to a Diagram and wired to a plant's ports."""
 
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import ZeroOrderHold
+from pydrake.systems.primitives import PassThrough, ZeroOrderHold
 
+from ..blocks.commanded_gait import CommandedGaitTransition
 from ..blocks.foot_planner import FootPlanner
 from ..blocks.gait_transition import GaitTransition
 from ..blocks.ip_observer import IpObserver, connect_desired_zmp
@@ -11,6 +12,7 @@ from ..blocks.simulated_regulator import SimulatedRegulator
 from ..blocks.swing_foot import SwingFootTrajectory
 from ..blocks.zmp_saturator import ZmpSaturator
 from ..config import WalkConfig
+from ..core.command import WALK_COMMAND_SIZE
 from ..extensions.bounded_swing import BoundedFootTrajectory
 
 #: Ports logged every control tick by the model factories, as (log name, system name, output port
@@ -26,6 +28,17 @@ LOGGED_PORTS = (
     ("support", "gait_transition", "support"),
     ("desired_com_state", "ip_observer", "desired_com_state"),
 )
+#: Logged besides :data:`LOGGED_PORTS` when a walk is commanded (walk-anywhere).
+COMMANDED_LOGGED_PORTS = (
+    ("foot_yaws", "swing_foot", "foot_yaws"),
+    ("walk_command", "walk_command", None),
+)
+
+
+def logged_ports(config: WalkConfig) -> tuple:
+    """The ports the model factories log for ``config``: :data:`LOGGED_PORTS`, and
+    :data:`COMMANDED_LOGGED_PORTS` when ``walk_anywhere.enabled``."""
+    return LOGGED_PORTS + (COMMANDED_LOGGED_PORTS if config.walk_anywhere.enabled else ())
 
 
 def add_walking_controller(builder: DiagramBuilder, config: WalkConfig, com_state_port, zmp_input_port,
@@ -45,21 +58,37 @@ def add_walking_controller(builder: DiagramBuilder, config: WalkConfig, com_stat
     Returns a dict of the added systems by name: ``simulated_regulator``,
     ``zmp_saturator``, ``gait_transition``, ``foot_planner``,
     ``foot_target_hold``, ``foot_filter``, ``swing_foot``, ``ip_observer``.
+
+    With ``walk_anywhere.enabled`` (docs/walk_anywhere.md) the gait
+    transition is a :class:`~simreg_drake.blocks.commanded_gait.CommandedGaitTransition`
+    whose ``heading`` realigns the simulated regulator, the soles' yaws get
+    their own hold and filter (``foot_yaw_hold``, ``foot_yaw_filter``), and
+    a ``PassThrough`` named ``walk_command`` (8) feeds the command: connect
+    a source to its input or export it.
     """
     c = config
     s = {}
+    commanded = c.walk_anywhere.enabled
     s["simulated_regulator"] = builder.AddNamedSystem("simulated_regulator", SimulatedRegulator(
         omega2=c.omega2, poles_x=c.poles_x, poles_y=c.poles_y, period_s=c.control_period_s,
         initial_zmp_m=c.initial_com_m))
     s["zmp_saturator"] = builder.AddNamedSystem("zmp_saturator", ZmpSaturator(c.sole))
-    s["gait_transition"] = builder.AddNamedSystem("gait_transition", GaitTransition(
-        sole=c.sole, stride_m=c.stride_m, r=c.r, steps=c.steps, initial_feet=c.initial_feet,
-        first_swing_foot=c.first_swing_foot, modified_reading=c.reading == "modified",
-        settle_speed_mps=c.settle_speed_mps, period_s=c.control_period_s,
-        contact_touchdown_theta=contact_touchdown_theta, adaptive=c.adaptive))
+    if commanded:
+        s["gait_transition"] = builder.AddNamedSystem("gait_transition", CommandedGaitTransition(
+            sole=c.sole, r=c.r, limits=c.step_limits(), initial_feet=c.initial_feet, initial_com_m=c.initial_com_m,
+            first_swing_foot=c.first_swing_foot, settle_speed_mps=c.settle_speed_mps, period_s=c.control_period_s,
+            contact_touchdown_theta=contact_touchdown_theta,
+            replan_before_theta=c.walk_anywhere.replan_before_theta))
+    else:
+        s["gait_transition"] = builder.AddNamedSystem("gait_transition", GaitTransition(
+            sole=c.sole, stride_m=c.stride_m, r=c.r, steps=c.steps, initial_feet=c.initial_feet,
+            first_swing_foot=c.first_swing_foot, modified_reading=c.reading == "modified",
+            settle_speed_mps=c.settle_speed_mps, period_s=c.control_period_s,
+            contact_touchdown_theta=contact_touchdown_theta, adaptive=c.adaptive))
     s["foot_planner"] = builder.AddNamedSystem("foot_planner", FootPlanner(
-        c.foot_location, land_on_circle=c.land_on_circle, adaptive=c.adaptive, stride_m=c.stride_m,
-        lead_s=2.0 * c.filter_tau_s))
+        c.foot_location, land_on_circle=c.land_on_circle, adaptive=None if commanded else c.adaptive,
+        stride_m=c.stride_m, lead_s=2.0 * c.filter_tau_s, sole=c.sole,
+        target_beyond=c.walk_anywhere.target_beyond, iota_deadband_m2=c.walk_anywhere.iota_deadband_m2))
     # The planner's output is sampled like every other controller signal, so
     # the continuous filters see a piecewise-constant input.
     s["foot_target_hold"] = builder.AddNamedSystem("foot_target_hold", ZeroOrderHold(c.control_period_s, 4))
@@ -69,7 +98,8 @@ def add_walking_controller(builder: DiagramBuilder, config: WalkConfig, com_stat
             c.control_period_s, c.foot_max_speed_mps, c.foot_max_accel_mps2, 4))
     else:
         s["foot_filter"] = builder.AddNamedSystem("foot_filter", FootTargetFilter(c.filter_tau_s, 4))
-    s["swing_foot"] = builder.AddNamedSystem("swing_foot", SwingFootTrajectory(c.swing_height_m, c.swing_profile))
+    s["swing_foot"] = builder.AddNamedSystem("swing_foot", SwingFootTrajectory(
+        c.swing_height_m, c.swing_profile, yaw_length_m=0.5 * (c.sole_toe_m + c.sole_heel_m)))
     s["ip_observer"] = builder.AddNamedSystem("ip_observer", IpObserver(
         gravity_mps2=c.gravity_mps2, com_height_m=c.com_height_m,
         observer_bandwidth_radps=c.observer_bandwidth_radps, initial_com_m=c.initial_com_m))
@@ -100,7 +130,66 @@ def add_walking_controller(builder: DiagramBuilder, config: WalkConfig, com_stat
     for port in (gait.filtered_foot_positions_input, plan.filtered_foot_positions_input,
                  swing.filtered_foot_positions_input):
         builder.Connect(filt.filtered_foot_positions_output, port)
+    if commanded:
+        s["walk_command"] = builder.AddNamedSystem("walk_command", PassThrough(WALK_COMMAND_SIZE))
+        s["foot_yaw_hold"] = builder.AddNamedSystem("foot_yaw_hold", ZeroOrderHold(c.control_period_s, 2))
+        s["foot_yaw_filter"] = builder.AddNamedSystem("foot_yaw_filter", FootTargetFilter(c.filter_tau_s, 2))
+        builder.Connect(s["walk_command"].get_output_port(), gait.walk_command_input)
+        builder.Connect(gait.heading_output, reg.heading_input)
+        builder.Connect(plan.foot_yaw_targets_output, s["foot_yaw_hold"].get_input_port())
+        builder.Connect(s["foot_yaw_hold"].get_output_port(), s["foot_yaw_filter"].foot_targets_input)
+        yaws = s["foot_yaw_filter"].filtered_foot_positions_output
+        builder.Connect(yaws, gait.filtered_foot_yaws_input)
+        builder.Connect(yaws, swing.filtered_foot_yaws_input)
     return s
+
+
+def connect_walk_command(builder: DiagramBuilder, systems: dict, source=None):
+    """Feeds a commanded controller's ``walk_command``: from ``source`` (a system with a
+    ``walk_command_output``, added to ``builder`` here if it is not yet), or, with None, an input port
+    ``walk_command`` (8) of the Diagram for a user's joystick or planner.  Nothing without the
+    ``walk_command`` system (the paper's walk).  Returns the source, or None."""
+    if "walk_command" not in systems:
+        return None
+    sink = systems["walk_command"].get_input_port()
+    if source is None:
+        builder.ExportInput(sink, "walk_command")
+        return None
+    builder.AddNamedSystem("walk_command_source", source)
+    builder.Connect(source.walk_command_output, sink)
+    systems["walk_command_source"] = source
+    return source
+
+
+def command_source(walk_command):
+    """The ``walk_command`` source system for a runner's ``walk_command`` argument.
+
+    None: None (the paper's walk, or the Diagram's exported port); a goal
+    :class:`~simreg_drake.core.command.WalkCommand` (``--goal``): a
+    :class:`~simreg_drake.blocks.walk_command.GoalCommand`; another
+    WalkCommand: that command from t = 0; a sequence of
+    :class:`~simreg_drake.core.command.TimedCommand` (``--command``): a
+    :class:`~simreg_drake.blocks.walk_command.CommandSchedule`; a system
+    with a ``walk_command_output`` (e.g. the live panel): itself.
+    """
+    from ..blocks.walk_command import CommandSchedule, GoalCommand
+    from ..core.command import TimedCommand, WalkCommand
+    if walk_command is None or hasattr(walk_command, "walk_command_output"):
+        return walk_command
+    if isinstance(walk_command, WalkCommand):
+        if walk_command.is_goal:
+            return GoalCommand(*walk_command.goal_pose)
+        return CommandSchedule((TimedCommand(0.0, walk_command),))
+    return CommandSchedule(tuple(walk_command))
+
+
+def commanded_config(config: WalkConfig, walk_command) -> WalkConfig:
+    """``config`` with ``walk_anywhere.enabled`` when a ``walk_command`` is given (a command source turns
+    walk-anywhere on); ``config`` itself otherwise."""
+    if walk_command is None or config.walk_anywhere.enabled:
+        return config
+    import dataclasses
+    return dataclasses.replace(config, walk_anywhere=dataclasses.replace(config.walk_anywhere, enabled=True))
 
 
 def controller_outputs(systems: dict) -> dict:

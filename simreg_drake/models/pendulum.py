@@ -19,7 +19,8 @@ from ..plants.push import PushForce
 from ..sim.diagram import WalkingDiagram, add_port_loggers
 from ..sim.results import WalkResult
 from ..sim.run import check_duration, simulate_walking
-from .controller import LOGGED_PORTS, add_walking_controller, initialize_feet
+from .controller import (add_walking_controller, command_source, commanded_config, connect_walk_command,
+                         initialize_feet, logged_ports)
 
 CONTROLLERS = ("simreg", "zmp-preview")
 """``simreg``: the simulated regulator (the paper); ``zmp-preview``: the time-slaved baseline."""
@@ -53,8 +54,8 @@ def _add_pendulum(builder: DiagramBuilder, config: WalkConfig, plant_config: Wal
 
 
 def build_walking_diagram(config: WalkConfig, meshcat=None, log_period_s: float | None = None,
-                          with_loggers: bool = True, plant_config: WalkConfig | None = None
-                          ) -> PendulumWalkingDiagram:
+                          with_loggers: bool = True, plant_config: WalkConfig | None = None,
+                          walk_command=None) -> PendulumWalkingDiagram:
     """The paper's controller (Fig. 8) driving the inverted pendulum of section IV.
 
     Systems are named ``plant``, ``simulated_regulator``, ``zmp_saturator``,
@@ -72,14 +73,21 @@ def build_walking_diagram(config: WalkConfig, meshcat=None, log_period_s: float 
     (``simulate_walking(..., pushes=...)``).  ``plant_config`` (default
     ``config``) gives the plant its own mass and COM height, for model
     errors: the controller keeps ``config``.
+
+    Walk-anywhere: ``walk_command`` (a goal or velocity
+    :class:`~simreg_drake.core.command.WalkCommand`, a ``--command``
+    schedule, or a source system; :func:`~simreg_drake.models.controller.command_source`)
+    drives the commanded controller; with ``walk_anywhere.enabled`` and no
+    ``walk_command`` the Diagram has an input port ``walk_command`` (8).
     """
-    config.validate()
+    config = commanded_config(config.validate(), walk_command)
     builder = DiagramBuilder()
     plant, push = _add_pendulum(builder, config, plant_config)
     systems = add_walking_controller(builder, config, plant.com_state_output, plant.zmp_input)
     systems.update(plant=plant, push_force=push)
+    connect_walk_command(builder, systems, command_source(walk_command))
     period = config.control_period_s if log_period_s is None else log_period_s
-    loggers = add_port_loggers(builder, systems, LOGGED_PORTS if with_loggers else (), period)
+    loggers = add_port_loggers(builder, systems, logged_ports(config) if with_loggers else (), period)
     diagram = builder.Build()
     diagram.set_name("simreg_walk_pendulum")
     return PendulumWalkingDiagram(diagram=diagram, config=config, loggers=loggers)
@@ -113,7 +121,7 @@ def nominal_schedule(config: WalkConfig, duration_s: float) -> FootstepSchedule:
 
 
 def run_walk(config: WalkConfig, duration_s: float, progress=None, pushes=(), controller: str = "simreg",
-             meshcat=None, realtime_rate: float | None = None) -> WalkResult:
+             meshcat=None, realtime_rate: float | None = None, walk_command=None) -> WalkResult:
     """Simulates the pendulum walk for ``duration_s`` seconds and returns its logs.
 
     ``pushes`` (:class:`~simreg_drake.core.push.Push` es) push the
@@ -131,12 +139,16 @@ def run_walk(config: WalkConfig, duration_s: float, progress=None, pushes=(), co
     """
     config.validate()
     check_duration(duration_s)
+    if walk_command is not None and controller != "simreg":
+        raise ConfigError(f"walk_command: only the simreg controller walks on command, not {controller!r}")
     if controller == "simreg":
-        walking = build_walking_diagram(config)
+        walking = build_walking_diagram(config, walk_command=walk_command)
     elif controller == "zmp-preview":
         walking = build_zmp_preview_diagram(config, nominal_schedule(config, duration_s), duration_s)
     else:
         raise ConfigError(f"controller: must be one of {CONTROLLERS}, got {controller!r}")
     result = simulate_walking(walking, duration_s, progress, realtime_rate, pushes=pushes)[0]
     result.controller = controller
+    if walk_command is not None and getattr(walk_command, "is_goal", False):
+        result.goal = walk_command.goal_pose
     return result
