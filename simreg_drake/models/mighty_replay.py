@@ -28,7 +28,8 @@ from ..sim.results import ReplayResult
 from ..sim.run import simulate_walking
 from ..viz.markers import WalkMarkers, connect_walk_markers
 from ..viz.recording import recording, set_walk_camera, visualizer_params
-from .controller import LOGGED_PORTS, add_walking_controller, initialize_feet
+from .controller import (add_walking_controller, command_source, commanded_config, connect_walk_command,
+                         initialize_feet, logged_ports)
 
 IK_RESIDUAL_LOGGED_PORTS = (("ik_residuals", "ik_observer", "residuals"),)
 """The IK's residuals [COM, soles] (m, one port), logged by the replay and by the full body (whose pose the plant
@@ -223,14 +224,19 @@ class MightyReplayDiagram(WalkingDiagram):
         return ctx
 
 
-def walk_length_m(config: WalkConfig) -> float:
-    """How far (m) the walk of ``config`` goes along +x: its steps at its stride, plus a sole."""
+def walk_length_m(config: WalkConfig, walk_command=None) -> float:
+    """How far (m) the walk of ``config`` goes along +x: its steps at its stride, plus a sole; with a goal
+    ``walk_command``, the goal's distance plus a sole."""
+    if getattr(walk_command, "is_goal", False):
+        gx, gy, _ = walk_command.goal_pose
+        return max(abs(gx), abs(gy)) + 0.1
     return config.steps * config.stride_m + 0.1
 
 
 def build_mighty_replay_diagram(config: WalkConfig, meshcat: Meshcat | None = None, *,
                                 log_period_s: float | None = None, set_camera: bool = True,
-                                validate: bool = True, with_loggers: bool = True) -> MightyReplayDiagram:
+                                validate: bool = True, with_loggers: bool = True,
+                                walk_command=None) -> MightyReplayDiagram:
     """The pendulum walk of Fig. 8 with mighty following it by IK (Fig. 13).
 
     Systems: the pendulum walk of :func:`~simreg_drake.models.pendulum.build_walking_diagram`
@@ -244,13 +250,15 @@ def build_mighty_replay_diagram(config: WalkConfig, meshcat: Meshcat | None = No
     (``loggers[name]``, one shared sink ``log``) of :data:`~simreg_drake.models.controller.LOGGED_PORTS` and
     :data:`IK_LOGGED_PORTS`, every ``log_period_s`` (default the control
     period).  ``validate``: refuse a stride mighty cannot reach
-    (:func:`validate_mighty_config`).
+    (:func:`validate_mighty_config`).  ``walk_command``: walk-anywhere's command or source, as for
+    :func:`~simreg_drake.models.pendulum.build_walking_diagram`; the IK then turns the soles by the swing
+    foot's ``foot_yaws``.
     """
     if validate:
         validate_mighty_config(config)
     else:
         config.validate()
-    c = config
+    config = c = commanded_config(config, walk_command)
     builder = DiagramBuilder()
     pendulum = builder.AddNamedSystem("plant", InvertedPendulumPlant(
         gravity_mps2=c.gravity_mps2, com_height_m=c.com_height_m, mass_kg=c.mass_kg,
@@ -270,6 +278,9 @@ def build_mighty_replay_diagram(config: WalkConfig, meshcat: Meshcat | None = No
     builder.Connect(obs.desired_com_output, ik.desired_com_input)
     builder.Connect(swing.foot_positions_output, ik.foot_positions_input)
     builder.Connect(gait.support_output, ik.support_input)
+    if c.walk_anywhere.enabled:
+        builder.Connect(swing.foot_yaws_output, ik.foot_yaws_input)
+    connect_walk_command(builder, systems, command_source(walk_command))
     to_pose = builder.AddNamedSystem("mighty_to_pose", MultibodyPositionToGeometryPose(plant))
     builder.Connect(ik.mighty_positions_output, to_pose.get_input_port())
     builder.Connect(to_pose.get_output_port(), scene_graph.get_source_pose_port(plant.get_source_id()))
@@ -281,10 +292,11 @@ def build_mighty_replay_diagram(config: WalkConfig, meshcat: Meshcat | None = No
         markers = builder.AddNamedSystem("markers", WalkMarkers(meshcat, c.sole, c.com_height_m))
         connect_walk_markers(builder, markers, systems)
         if set_camera:
-            set_walk_camera(meshcat, walk_length_m(config), c.com_height_m)
+            set_walk_camera(meshcat, walk_length_m(config, walk_command), c.com_height_m)
 
     period = config.control_period_s if log_period_s is None else log_period_s
-    loggers = add_port_loggers(builder, systems, LOGGED_PORTS + IK_LOGGED_PORTS if with_loggers else (), period)
+    loggers = add_port_loggers(builder, systems, logged_ports(config) + IK_LOGGED_PORTS if with_loggers else (),
+                               period)
     diagram = builder.Build()
     diagram.set_name("simreg_walk_mighty")
     return MightyReplayDiagram(diagram=diagram, config=config, loggers=loggers, plant=plant,
@@ -294,7 +306,7 @@ def build_mighty_replay_diagram(config: WalkConfig, meshcat: Meshcat | None = No
 
 def run_mighty_walk(config: WalkConfig, duration_s: float, meshcat: Meshcat | None = None, progress=None, *,
                     record: bool = True, realtime_rate: float | None = None, pushes=(),
-                    controller: str = "simreg") -> ReplayResult:
+                    controller: str = "simreg", walk_command=None) -> ReplayResult:
     """Simulates the pendulum walk for ``duration_s`` s and replays it on mighty.
 
     The same run as :func:`~simreg_drake.models.pendulum.run_walk` (same
@@ -313,7 +325,7 @@ def run_mighty_walk(config: WalkConfig, duration_s: float, meshcat: Meshcat | No
                           "mighty-dynamic")
     if controller != "simreg":
         raise ConfigError(f"--controller: {controller} is not available for --model mighty (only simreg)")
-    walking = build_mighty_replay_diagram(config, meshcat)
+    walking = build_mighty_replay_diagram(config, meshcat, walk_command=walk_command)
     with recording(walking.visualizer, record):
         base, context, data = simulate_walking(walking, duration_s, progress, realtime_rate)
     ik = walking.system("ik_observer")
@@ -325,6 +337,8 @@ def run_mighty_walk(config: WalkConfig, duration_s: float, meshcat: Meshcat | No
         margin = np.minimum(angles - lower, upper - angles).min(axis=0)
     else:
         fraction = margin = np.zeros(len(q_idx))
+    if getattr(walk_command, "is_goal", False):
+        base.goal = walk_command.goal_pose
     return ReplayResult.extending(
         base, mighty_positions=q, com_error=data["ik_residuals"][:, 0],
         foot_error=data["ik_residuals"][:, 1],
