@@ -19,7 +19,7 @@ from pydrake.multibody.plant import MultibodyPlant
 from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 
 from ..core.gait import SUPPORT_SIZE, Support
-from ..core.rate_resolver import IkTasks, ik_solve, ik_tick, warm_start
+from ..core.rate_resolver import IkTasks, ik_solve, ik_tick, target_yaws, warm_start
 from ..errors import ConfigError, IkUnreachableWarning
 from ..plants import mighty
 from ..plants.kinematic_model import kinematic_tree, tree_frame
@@ -47,9 +47,18 @@ class IkObserver(LeafSystem):
       air weighs ``swing_weight`` in the least squares, so an unreachable
       swing foot falls short of its target instead of dragging the COM and
       the standing sole with it.  Unconnected: every task weighs the same.
+    * ``foot_yaws`` (2, rad, optional): [left, right] yaw of the soles about
+      world z (from +x toward +y), walk-anywhere's turned soles (as
+      :class:`~simreg_drake.blocks.swing_foot.SwingFootTrajectory`'s
+      ``foot_yaws`` gives them).  Each sole's orientation target is then
+      Rz(its yaw) and the torso's Rz(the two yaws' circular mean, ``left +
+      0.5 wrap(right - left)``; :func:`~simreg_drake.core.rate_resolver.target_yaws`).
+      Unconnected: yaw 0 everywhere, the paper's walk along +x (the same
+      arithmetic as before the port, bit for bit).
 
-    Besides those targets every pose keeps the torso upright and facing +x
-    and both soles flat and facing +x (orientation = identity); the arms
+    Besides those targets every pose keeps the torso upright and both soles
+    flat, all facing +x (orientation = identity) or, with ``foot_yaws``,
+    turned about z as above; the arms
     stay at their initial angles (:data:`~simreg_drake.plants.mighty.ARM_NEUTRAL_ANGLES`).
     That is 18 tasks for the 18 free velocities (6 of the floating torso,
     6 per leg).
@@ -78,7 +87,8 @@ class IkObserver(LeafSystem):
     the whole solve one compiled call :func:`~simreg_drake.core.rate_resolver.ik_solve`), stopping once every position error is below
     ``tolerance_m`` and every orientation error below ``tolerance_m /
     orientation_length_m``.  Orientation errors are angle-axis vectors
-    (rad) scaled by ``orientation_length_m`` (m/rad) so all rows are in
+    (rad, of R_target R^T: the rotation from the actual orientation R to
+    the target) scaled by ``orientation_length_m`` (m/rad) so all rows are in
     metres.  The velocity step is mapped to a position step as
     ``MultibodyPlant.MapVelocityToQDot`` does and the quaternion renormalised.
     Joint limits are kept by an active set: a leg joint whose step would
@@ -115,6 +125,7 @@ class IkObserver(LeafSystem):
         - desired_com
         - foot_positions
         - support (optional)
+        - foot_yaws (optional)
         output_ports:
         - mighty_positions
         - com_error
@@ -182,11 +193,16 @@ class IkObserver(LeafSystem):
         com0, left0, right0 = self.forward_kinematics(q0)
         state = np.concatenate([q0, q0])
         state.flags.writeable = False
-        ik_tick(self._tree_fields, self._tasks_fields, state, com0, np.concatenate([left0, right0]), True, True)
+        # foot_yaws unconnected: the identity targets (Rz(0) = I exactly).  Writeable (never written) like the
+        # input ports' arrays, so connected or not the tick runs the one compiled specialization.
+        self._no_yaws = np.zeros(2)
+        ik_tick(self._tree_fields, self._tasks_fields, state, com0, np.concatenate([left0, right0]), True, True,
+                self._no_yaws)
 
         self.desired_com_input = self.DeclareVectorInputPort("desired_com", 3)
         self.foot_positions_input = self.DeclareVectorInputPort("foot_positions", 6)
         self.support_input = self.DeclareVectorInputPort("support", SUPPORT_SIZE)
+        self.foot_yaws_input = self.DeclareVectorInputPort("foot_yaws", 2)
         # [q, q_prev]: the solution of the last tick and the one before it (with q it extrapolates the warm start).
         self._q_index = self.DeclareDiscreteState(BasicVector(np.concatenate([q0, q0])))
         # [unreachable now (0/1), worst residual of the episode (m), episode start (s)]
@@ -196,6 +212,7 @@ class IkObserver(LeafSystem):
             "ik_solution",
             ValueProducer(allocate=lambda: AbstractValue.Make(np.zeros(self._solution_size)),
                           calc=self._calc_solution),
+            # Every input (foot_yaws too) and q: each output is the solve of the current inputs.
             prerequisites_of_calc={self.xd_ticket(), self.all_input_ports_ticket()})
         deps = {self._solution_cache.ticket()}
         self.mighty_positions_output = self.DeclareVectorOutputPort(
@@ -241,15 +258,17 @@ class IkObserver(LeafSystem):
                 self._right.CalcPoseInWorld(ctx).translation())
 
     # --------------------------------------------------------------- the solve
-    def solve(self, q_start, desired_com, foot_positions, grounded=(True, True)):
+    def solve(self, q_start, desired_com, foot_positions, grounded=(True, True), foot_yaws=(0.0, 0.0)):
         """IK from q_start: (q, com error (m), foot error (m), orientation error (rad)).
 
         Pure (:func:`~simreg_drake.core.rate_resolver.ik_solve`).  ``grounded``: which
-        soles are on the ground (the other weighs ``swing_weight``).
+        soles are on the ground (the other weighs ``swing_weight``); ``foot_yaws``
+        (rad, left, right): the soles' yaws, as the ``foot_yaws`` input.
         """
+        yaws = target_yaws(np.asarray(foot_yaws, dtype=float).reshape(2))
         out = ik_solve(self._tree, self._tasks, np.array(q_start, dtype=float),
                        np.asarray(desired_com, dtype=float), np.asarray(foot_positions, dtype=float),
-                       bool(grounded[0]), bool(grounded[1]))
+                       bool(grounded[0]), bool(grounded[1]), yaws)
         nq = self._nq
         return out[:nq], float(out[nq]), float(out[nq + 1]), float(out[nq + 2])
 
@@ -259,12 +278,17 @@ class IkObserver(LeafSystem):
             return (True, True)
         return Support(*self.support_input.Eval(context).tolist()).grounded()
 
+    def _foot_yaws(self, context):
+        if not self.foot_yaws_input.HasValue(context):
+            return self._no_yaws
+        return self.foot_yaws_input.Eval(context)
+
     def _calc_solution(self, context, value):
         left, right = self._grounded(context)
         value.set_value(ik_tick(
             self._tree_fields, self._tasks_fields, context.get_discrete_state(self._q_index).get_value(),
             self.desired_com_input.Eval(context),
-            self.foot_positions_input.Eval(context), left, right))
+            self.foot_positions_input.Eval(context), left, right, self._foot_yaws(context)))
 
     def warm_start(self, context) -> np.ndarray:
         """The tick's first guess: q + (q - q_prev), the last two solutions extrapolated (within the limits).

@@ -10,8 +10,12 @@ control tick crosses from Python into compiled code once.
 
 Task rows (all in metres, orientations scaled by ``orientation_length_m``):
 COM 0:3, left sole orientation 3:6 and position 6:9, right sole 9:12 and
-12:15, torso orientation 15:18; the targets of the orientations are the
-identity (upright, facing +x).
+12:15, torso orientation 15:18.  The target of each orientation is a yaw
+about world z, Rz(yaw) (level, facing the yaw; :func:`target_yaws` gives the
+soles' own yaws and the torso their mean); the paper's walk has yaw 0, the
+identity (upright, facing +x), for which the arithmetic is exactly that of
+an identity target (cos 0 = 1 and sin 0 = 0 exactly, and a zero yaw skips
+the rotation).
 """
 
 import math
@@ -63,8 +67,36 @@ class IkTasks(NamedTuple):
 
 
 @njit(cache=True)
-def task_residual(tree, tasks, q, com_d, feet_d):
-    """Task errors at q: (rows (18), com error (m), foot error (m), orientation error (rad), poses of q)."""
+def wrap_yaw(a):
+    """``a`` (rad) wrapped into [-pi, pi) (compiled :func:`~simreg_drake.core.heading.wrap_angle`)."""
+    if -math.pi <= a < math.pi:
+        return a
+    return (a + math.pi) % (2.0 * math.pi) - math.pi
+
+
+@njit(cache=True)
+def target_yaws(foot_yaws):
+    """The orientation targets' yaws (3, rad, rows of :attr:`IkTasks.frame_body`) for the soles' ``foot_yaws``.
+
+    ``foot_yaws`` (2, rad: left, right, about world z from +x toward +y):
+    each sole its own, the torso their circular mean
+    ``left + 0.5 wrap(right - left)`` (wrapped; halfway along the shorter
+    arc).  (0, 0) gives exactly (0, 0, 0).
+    """
+    out = np.empty(3)
+    out[LEFT_SOLE] = foot_yaws[0]
+    out[RIGHT_SOLE] = foot_yaws[1]
+    out[TORSO] = wrap_yaw(foot_yaws[0] + 0.5 * wrap_yaw(foot_yaws[1] - foot_yaws[0]))
+    return out
+
+
+@njit(cache=True)
+def task_residual(tree, tasks, q, com_d, feet_d, cos_yaw, sin_yaw):
+    """Task errors at q: (rows (18), com error (m), foot error (m), orientation error (rad), poses of q).
+
+    ``cos_yaw``, ``sin_yaw`` (3): of each frame's target yaw; the orientation
+    error is the angle-axis vector (world) of R_d R_WF^T with R_d = Rz(yaw).
+    """
     R, p, h, o = poses(tree, q)
     com = com_position(tree, R, p)
     e = np.empty(18)
@@ -77,7 +109,14 @@ def task_residual(tree, tasks, q, com_d, feet_d):
         com_err2 += e[i] * e[i]
     for k in range(3):
         R_WF, p_WF = frame_pose(R, p, tasks.frame_body[k], tasks.frame_R[k], tasks.frame_p[k])
-        w = rotation_error_of(R_WF.T.copy())
+        R_err = R_WF.T.copy()
+        c, s = cos_yaw[k], sin_yaw[k]
+        if s != 0.0 or c != 1.0:  # R_d R_WF^T with R_d = Rz(yaw); yaw 0: the identity target, untouched
+            for j in range(3):
+                a, b = R_err[0, j], R_err[1, j]
+                R_err[0, j] = c * a - s * b
+                R_err[1, j] = s * a + c * b
+        w = rotation_error_of(R_err)
         row = 3 + 6 * k
         n2 = 0.0
         for i in range(3):
@@ -215,11 +254,13 @@ def integrate(tree, tasks, q, dv_free):
 
 
 @njit(cache=True)
-def ik_solve(tree, tasks, q_start, com_d, feet_d, left_grounded, right_grounded):
+def ik_solve(tree, tasks, q_start, com_d, feet_d, left_grounded, right_grounded, yaws):
     """The IK from ``q_start``: [q (nq), com error (m), foot error (m), orientation error (rad)].
 
     ``com_d`` (3, m) and ``feet_d`` (6, m: left x, y, z, right x, y, z) the
-    targets; a sole that is not grounded while the other is weighs
+    targets, ``yaws`` (3, rad: left sole, right sole, torso, as
+    :func:`target_yaws` gives them) the orientation targets Rz(yaw) (zeros:
+    the paper's identity); a sole that is not grounded while the other is weighs
     ``swing_weight``.  At most ``max_iterations`` steps, stopping when every
     position error is below ``tolerance_m`` and every orientation error
     below ``tolerance_m / orientation_length_m``, or when a step gains less
@@ -229,7 +270,8 @@ def ik_solve(tree, tasks, q_start, com_d, feet_d, left_grounded, right_grounded)
     nq = q_start.shape[0]
     out = np.empty(nq + 3)
     q = q_start.copy()
-    if not (np.all(np.isfinite(com_d)) and np.all(np.isfinite(feet_d)) and np.all(np.isfinite(q))):
+    if not (np.all(np.isfinite(com_d)) and np.all(np.isfinite(feet_d)) and np.all(np.isfinite(yaws))
+            and np.all(np.isfinite(q))):
         out[:nq] = q
         out[nq:] = np.inf
         return out
@@ -238,12 +280,17 @@ def ik_solve(tree, tasks, q_start, com_d, feet_d, left_grounded, right_grounded)
         w[6:9] = tasks.swing_weight    # the left sole swings
     elif left_grounded and not right_grounded:
         w[12:15] = tasks.swing_weight  # the right sole swings
+    cos_yaw = np.empty(3)
+    sin_yaw = np.empty(3)
+    for k in range(3):
+        cos_yaw[k] = math.cos(yaws[k])
+        sin_yaw[k] = math.sin(yaws[k])
     tol = tasks.tolerance_m
     tol_ori = tol / tasks.orientation_length_m
     previous = np.inf
     com_err = foot_err = ori_err = np.inf
     for it in range(tasks.max_iterations + 1):
-        e, com_err, foot_err, ori_err, R, p, h, o = task_residual(tree, tasks, q, com_d, feet_d)
+        e, com_err, foot_err, ori_err, R, p, h, o = task_residual(tree, tasks, q, com_d, feet_d, cos_yaw, sin_yaw)
         if (com_err < tol and foot_err < tol and ori_err < tol_ori) or it == tasks.max_iterations:
             break
         # Stalled on an unreachable target: more iterations this tick gain nothing.
@@ -282,9 +329,12 @@ def warm_start(tasks, q, q_prev):
 
 
 @njit(cache=True)
-def ik_tick(tree_fields, tasks_fields, q_and_prev, com_d, feet_d, left_grounded, right_grounded):
+def ik_tick(tree_fields, tasks_fields, q_and_prev, com_d, feet_d, left_grounded, right_grounded, foot_yaws):
     """:func:`ik_solve` from the :func:`warm_start` of the last two solutions ``q_and_prev`` = [q, q_prev]:
     the IK's one call a control tick.
+
+    ``foot_yaws`` (2, rad: left, right sole): the targets' yaws are their
+    :func:`target_yaws` (zeros: the paper's identity targets).
 
     ``tree_fields`` and ``tasks_fields``: the :class:`~simreg_drake.core.kinematic_tree.KinematicTree`
     and the :class:`IkTasks` as plain tuples (``tuple(tree)``): numba reads a
@@ -294,4 +344,4 @@ def ik_tick(tree_fields, tasks_fields, q_and_prev, com_d, feet_d, left_grounded,
     tasks = IkTasks(*tasks_fields)
     nq = tree.nq
     start = warm_start(tasks, q_and_prev[:nq], q_and_prev[nq:])
-    return ik_solve(tree, tasks, start, com_d, feet_d, left_grounded, right_grounded)
+    return ik_solve(tree, tasks, start, com_d, feet_d, left_grounded, right_grounded, target_yaws(foot_yaws))

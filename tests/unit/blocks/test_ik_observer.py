@@ -13,6 +13,7 @@ from pydrake.multibody.tree import JointIndex
 from pydrake.systems.analysis import Simulator
 
 from simreg_drake.blocks.ik_observer import IkObserver, IkUnreachableWarning
+from simreg_drake.core.gait import SUPPORT_SIZE, Support
 from simreg_drake.core.rotation import rotation_error
 from simreg_drake.errors import ConfigError
 from simreg_drake.models.mighty_replay import ik_observer_for, mighty_walk_config
@@ -90,8 +91,8 @@ def stored_q_prev(ik, ctx):
 
 
 def test_ports(ik):
-    """desired_com (3), foot_positions (6), support (6) -> mighty_positions (27), com_error, foot_error, residuals (2)."""
-    assert ports(ik) == ([("desired_com", 3), ("foot_positions", 6), ("support", 6)],
+    """desired_com (3), foot_positions (6), support, foot_yaws (2) -> mighty_positions (27), errors, residuals (2)."""
+    assert ports(ik) == ([("desired_com", 3), ("foot_positions", 6), ("support", SUPPORT_SIZE), ("foot_yaws", 2)],
                          [("mighty_positions", 27), ("com_error", 1), ("foot_error", 1), ("residuals", 2)])
     assert ik.plant.num_positions() == 27 and ik.plant.num_velocities() == 26
 
@@ -254,7 +255,7 @@ def test_swing_foot_gives_way_when_support_is_known(ik, fk_plant):
     """A swing foot 0.25 m behind the COM cannot be reached; the COM and the standing sole stay put."""
     com = [0.05, -0.03, H]
     feet = [-0.20, Y, 0.0, 0.05, -Y, 0.0]
-    ctx = fixed_context(ik, com, feet, support=[-0.2, Y, 0.05, -Y, 0.0, 1.0])  # right sole grounded
+    ctx = fixed_context(ik, com, feet, support=list(Support(-0.2, Y, 0.05, -Y, 0.0, 1.0)))  # right sole grounded
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", IkUnreachableWarning)
         advance(ik, ctx, 300)
@@ -321,3 +322,88 @@ def test_a_copy_of_the_bundled_urdf_gives_the_same_standing_pose(ik, mighty_conf
     np.testing.assert_allclose(ours, ik.initial_positions(), atol=1e-9)
 
 
+
+
+# ------------------------------------------------------------ foot_yaws (walk anywhere)
+YAWS = (0.3, 0.1)  # left, right sole (rad); their mean 0.2 rad is the torso's
+
+
+def yaw_of(X):
+    """The yaw (rad, about world z from +x toward +y) of a pose's x axis."""
+    R = X.rotation().matrix()
+    return math.atan2(R[1, 0], R[0, 0])
+
+
+def tilt_of(X):
+    """The angle (rad) between a pose's z axis and world z."""
+    return math.acos(min(1.0, X.rotation().matrix()[2, 2]))
+
+
+def turned_standing_feet(yaw):
+    """STANDING_FEET turned by ``yaw`` about the COM's vertical (the standing pose moved accordingly)."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    return [-s * Y, c * Y, 0.0, s * Y, -c * Y, 0.0]
+
+
+@pytest.fixture(scope="module")
+def tight_ik(mighty_config):
+    """An IkObserver whose stopping tolerance (1e-8 m, 2e-7 rad) leaves orientations well inside 1e-6 rad."""
+    return ik_observer_for(mighty_config, tolerance_m=1e-8)
+
+
+def test_foot_yaws_port_is_optional_and_feeds_through(ik):
+    """foot_yaws (2) is an input every output depends on directly; unconnected it has no value."""
+    assert ("foot_yaws", 2) in ports(ik)[0]
+    assert ik.GetInputPort("foot_yaws") is ik.foot_yaws_input
+    through = feedthrough(ik)
+    assert all(through[("foot_yaws", o)] for o in ("mighty_positions", "com_error", "foot_error", "residuals"))
+    assert not ik.foot_yaws_input.HasValue(fixed_context(ik, [0.0, 0.0, H], STANDING_FEET))
+
+
+def test_turned_soles_reach_their_yaws_and_the_torso_their_mean(tight_ik, fk_plant):
+    """foot_yaws (0.3, 0.1) rad, the standing feet turned by 0.2 rad: soles flat at those yaws, torso at 0.2 rad."""
+    feet = turned_standing_feet(0.2)
+    ctx = fixed_context(tight_ik, [0.0, 0.0, H], feet)
+    tight_ik.foot_yaws_input.FixValue(ctx, np.array(YAWS))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", IkUnreachableWarning)
+        advance(tight_ik, ctx, 30)
+    q = tight_ik.GetOutputPort("mighty_positions").Eval(ctx)
+    com, X_L, X_R, X_B = fk(fk_plant, q)
+    assert abs(yaw_of(X_L) - YAWS[0]) < 1e-6 and abs(yaw_of(X_R) - YAWS[1]) < 1e-6
+    assert abs(yaw_of(X_B) - 0.2) < 1e-6
+    assert max(tilt_of(X_L), tilt_of(X_R), tilt_of(X_B)) < 1e-6  # level soles, upright torso
+    assert np.linalg.norm(com - [0.0, 0.0, H]) < 1e-6
+    assert np.linalg.norm(X_L.translation() - feet[0:3]) < 1e-6
+    assert np.linalg.norm(X_R.translation() - feet[3:6]) < 1e-6
+    assert_within_limits(fk_plant, q)
+    # solve() with the same yaws reaches the same pose.
+    q2, com_err, foot_err, ori_err = tight_ik.solve(q, [0.0, 0.0, H], feet, foot_yaws=YAWS)
+    assert max(com_err, foot_err) < 1e-6 and ori_err < 1e-6
+    np.testing.assert_allclose(q2, q, atol=1e-6)
+
+
+def test_unconnected_foot_yaws_equal_fixed_zeros(ik):
+    """Moving targets and a support, 40 ticks: foot_yaws unconnected or fixed to (0, 0), outputs and state equal."""
+    def run(yaws):
+        ctx = ik.CreateDefaultContext()
+        if yaws is not None:
+            ik.foot_yaws_input.FixValue(ctx, np.array(yaws))
+        sim = Simulator(ik, ctx)
+        outputs = []
+        for k in range(1, 41):
+            s = k / 40
+            ik.desired_com_input.FixValue(ctx, [0.01 * s, -0.02 * s, H])
+            ik.foot_positions_input.FixValue(ctx, [0.05 * s, Y, 0.01 * math.sin(math.pi * s), 0.0, -Y, 0.0])
+            ik.support_input.FixValue(ctx, list(Support(0.0, Y, 0.0, -Y, float(k < 20), 1.0)))
+            sim.AdvanceTo(k * DT + 1e-9)
+            outputs.append(np.concatenate([ik.GetOutputPort(n).Eval(ctx) for n in
+                                           ("mighty_positions", "com_error", "foot_error", "residuals")]))
+        state = ctx.get_discrete_state()
+        groups = [state.get_vector(i).CopyToVector() for i in range(state.num_groups())]
+        return np.array(outputs), np.concatenate(groups)
+
+    (out_a, x_a), (out_b, x_b) = run(None), run((0.0, 0.0))
+    np.testing.assert_array_equal(out_a, out_b)
+    np.testing.assert_array_equal(x_a, x_b)
+    assert not np.allclose(out_a[-1, :27], ik.initial_positions())  # the targets did move the pose
