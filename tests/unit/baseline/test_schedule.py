@@ -7,7 +7,8 @@ from pydrake.systems.analysis import Simulator
 from simreg_drake.baseline.schedule import (FootstepSchedule, ScheduledGait, ScheduledStep, gait_state_at,
                                             scheduled_feet, zmp_reference_knots)
 from simreg_drake.config import WalkConfig
-from simreg_drake.core.gait import DOUBLE, FOOT_NAMES, LEFT, RIGHT, SETTLED, SINGLE, WALKING, GaitState, Support
+from simreg_drake.core.gait import (DOUBLE, FOOT_NAMES, GAIT_STATE_SIZE, LEFT, RIGHT, SETTLED, SINGLE, SUPPORT_SIZE,
+                                    WALKING, GaitState, Support)
 from simreg_drake.errors import ConfigError, SimregError
 from tests.helpers.systems import feedthrough, ports, simulate_open_loop, update_once
 
@@ -115,9 +116,10 @@ def test_zmp_reference_through_the_soles():
 
 
 def test_scheduled_gait_ports_and_feedthrough():
-    """ScheduledGait: no input; outputs gait_state (17), support (6), foot_targets (4), foot_positions (6)."""
+    """ScheduledGait: no input; outputs gait_state, support, foot_targets (4), foot_positions (6)."""
     g = make_gait(SCHEDULE)
-    assert ports(g) == ([], [("gait_state", 17), ("support", 6), ("foot_targets", 4), ("foot_positions", 6)])
+    assert ports(g) == ([], [("gait_state", GAIT_STATE_SIZE), ("support", SUPPORT_SIZE), ("foot_targets", 4),
+                             ("foot_positions", 6)])
     assert feedthrough(g) == {}
     assert g.schedule is SCHEDULE
     with pytest.raises(ConfigError, match="^swing_profile"):

@@ -10,7 +10,8 @@ from hypothesis import strategies as st
 from simreg_drake.blocks.foot_planner import FootPlanner
 from simreg_drake.config import WalkConfig
 from simreg_drake.core.foot_location import iota
-from simreg_drake.core.gait import DOUBLE, LEFT, RIGHT, SETTLED, SINGLE, STOPPING, WALKING, GaitState
+from simreg_drake.core.gait import (DOUBLE, GAIT_STATE_SIZE, LEFT, RIGHT, SETTLED, SINGLE, STOPPING, WALKING,
+                                    GaitState)
 from tests.helpers.systems import feedthrough, fix, ports, simulate_open_loop
 
 FAST = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -61,10 +62,10 @@ def _eq8(y_prime, y_bar, a, sign):
 
 
 def test_planner_ports_and_feedthrough():
-    """FootPlanner: five inputs (gait_state 17) -> foot_targets(4), with feedthrough from every input."""
+    """FootPlanner: five inputs (gait_state GAIT_STATE_SIZE) -> foot_targets(4), with feedthrough from every input."""
     for planner in (PLANNER, ADAPTIVE_PLANNER):
         assert ports(planner) == (
-            [("com_state", 4), ("simulated_zmp", 2), ("desired_zmp", 2), ("gait_state", 17),
+            [("com_state", 4), ("simulated_zmp", 2), ("desired_zmp", 2), ("gait_state", GAIT_STATE_SIZE),
              ("filtered_foot_positions", 4)], [("foot_targets", 4)])
         assert all(feedthrough(planner).values())
 

@@ -8,7 +8,8 @@ from pydrake.systems.analysis import Simulator
 
 from simreg_drake.blocks.gait_transition import GaitTransition
 from simreg_drake.config import WalkConfig
-from simreg_drake.core.gait import DOUBLE, LEFT, RIGHT, SETTLED, SINGLE, STOPPING, WALKING, GaitState
+from simreg_drake.core.gait import (DOUBLE, GAIT_STATE_SIZE, LEFT, RIGHT, SETTLED, SINGLE, STOPPING, SUPPORT_SIZE,
+                                    WALKING, GaitState, Support)
 from tests.helpers.systems import check_pure_and_side_by_side, feedthrough, fix, ports, update_once
 
 FAST = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -62,7 +63,8 @@ def test_gait_transition_ports():
     assert ports(GT) == (
         [("com_state", 4), ("desired_zmp", 2), ("simulated_zmp", 2), ("filtered_foot_positions", 4),
          ("foot_contact", 2)],
-        [("gait_state", 17), ("reference_com", 2), ("support", 6), ("touchdown", 1), ("zmp_reset", 2)])
+        [("gait_state", GAIT_STATE_SIZE), ("reference_com", 2), ("support", SUPPORT_SIZE), ("touchdown", 1),
+         ("zmp_reset", 2)])
 
 
 def test_gait_transition_feedthrough():
@@ -81,7 +83,7 @@ def test_gait_transition_initial_state():
     assert g == GT.initial_gait_state()
     np.testing.assert_allclose([g.left_x, g.left_y, g.right_x, g.right_y], FEET0)
     np.testing.assert_allclose(GT.reference_com_output.Eval(ctx), [CFG.r * CFG.stride_m, FY])
-    np.testing.assert_allclose(GT.support_output.Eval(ctx), [0, FY, 0, -FY, 1, 1])
+    np.testing.assert_allclose(GT.support_output.Eval(ctx), list(Support(0, FY, 0, -FY, 1, 1)))
     np.testing.assert_array_equal(GT.gait_state_output.Eval(ctx), list(g))
     assert GT.touchdown_output.Eval(ctx)[0] == 0.0
     g2 = state(context(make_gait_transition(WalkConfig(first_swing_foot="left").validate())))
@@ -97,7 +99,7 @@ def test_gait_transition_liftoff_when_desired_zmp_in_pivot_sole():
     np.testing.assert_allclose(g.kick0_xy, [0.0, -FY])
     assert g.radius == pytest.approx(abs(0.0 - 0.0 + CFG.stride_m))
     assert g.steps_done == 0
-    np.testing.assert_allclose(GT.support_output.Eval(ctx), [0, FY, 0, -FY, 1, 0])
+    np.testing.assert_allclose(GT.support_output.Eval(ctx), list(Support(0, FY, 0, -FY, 1, 0)))
 
 
 @pytest.mark.parametrize("des", [(0.0, 0.0), (0.0, -FY), (TOE + 0.01, FY), (0.0, FY - SIDE - 1e-4)])
@@ -139,7 +141,7 @@ def test_gait_transition_touchdown_at_landing_radius():
     np.testing.assert_allclose([g.ref_x, g.ref_y], [landed[0] + CFG.r * CFG.stride_m, landed[1]])
     np.testing.assert_allclose(GT.reference_com_output.Eval(ctx), [landed[0] + CFG.r * CFG.stride_m, landed[1]])
     assert GT.touchdown_output.Eval(ctx)[0] == 0.0
-    np.testing.assert_allclose(GT.support_output.Eval(ctx), [0, FY, *landed, 1, 1])
+    np.testing.assert_allclose(GT.support_output.Eval(ctx), list(Support(0, FY, *landed, 1, 1)))
 
 
 def test_gait_transition_touchdown_exactly_at_radius():

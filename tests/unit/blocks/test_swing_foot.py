@@ -9,7 +9,8 @@ from hypothesis import strategies as st
 
 from simreg_drake.blocks.swing_foot import SwingFootTrajectory
 from simreg_drake.config import WalkConfig
-from simreg_drake.core.gait import DOUBLE, LEFT, RIGHT, SETTLED, SINGLE, STOPPING, WALKING, GaitState
+from simreg_drake.core.gait import (DOUBLE, GAIT_STATE_SIZE, LEFT, RIGHT, SETTLED, SINGLE, STOPPING, WALKING,
+                                    GaitState)
 from simreg_drake.core.swing import box_swing_height
 from simreg_drake.errors import ConfigError
 from tests.helpers.systems import feedthrough, fix, ports, simulate_open_loop
@@ -39,8 +40,9 @@ def feet_out(g, feet, swing=SWING):
 
 
 def test_swing_ports_and_feedthrough():
-    """SwingFootTrajectory: gait_state(17), filtered_foot_positions(4) -> foot_positions(6), both feed through."""
-    assert ports(SWING) == ([("gait_state", 17), ("filtered_foot_positions", 4)], [("foot_positions", 6)])
+    """SwingFootTrajectory: gait_state, filtered_foot_positions(4) -> foot_positions(6), both feed through."""
+    assert ports(SWING) == ([("gait_state", GAIT_STATE_SIZE), ("filtered_foot_positions", 4)],
+                            [("foot_positions", 6)])
     assert all(feedthrough(SWING).values())
 
 

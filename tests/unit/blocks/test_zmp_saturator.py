@@ -8,7 +8,7 @@ from hypothesis import strategies as st
 
 from simreg_drake.blocks.zmp_saturator import ZmpSaturator
 from simreg_drake.config import WalkConfig
-from simreg_drake.core.gait import Support, support_region
+from simreg_drake.core.gait import SUPPORT_SIZE, Support, support_region
 from simreg_drake.core.polygon import Sole, point_in_polygon
 from tests.helpers.geometry import assert_nearest_point
 from tests.helpers.systems import feedthrough, fix, ports, simulate_open_loop
@@ -34,8 +34,8 @@ def _saturate(sat, zmp, support):
 
 
 def test_saturator_ports_and_feedthrough():
-    """Saturator: inputs simulated_zmp(2), support(6) -> desired_zmp(2), feedthrough from both."""
-    assert ports(SAT) == ([("simulated_zmp", 2), ("support", 6)], [("desired_zmp", 2)])
+    """Saturator: inputs simulated_zmp(2), support -> desired_zmp(2), feedthrough from both."""
+    assert ports(SAT) == ([("simulated_zmp", 2), ("support", SUPPORT_SIZE)], [("desired_zmp", 2)])
     assert feedthrough(SAT) == {("simulated_zmp", "desired_zmp"): True, ("support", "desired_zmp"): True}
 
 
@@ -101,7 +101,7 @@ def test_saturator_short_simulation_keeps_a_sweeping_zmp_inside():
 def support_case(draw):
     """(toe, heel, side), a support vector with at least one sole down, and a query point."""
     sole = (draw(half_size), draw(half_size), draw(half_size))
-    support = np.array([draw(coord), draw(coord), draw(coord), draw(coord), *draw(grounded)])
+    support = np.array(Support(draw(coord), draw(coord), draw(coord), draw(coord), *draw(grounded)))
     return sole, support, (draw(st.floats(-1.5, 1.5)), draw(st.floats(-1.5, 1.5)))
 
 
@@ -128,6 +128,6 @@ SAT_CTX = SAT.CreateDefaultContext()
 @given(st.lists(far, min_size=4, max_size=4), grounded, far, far)
 def test_saturator_output_finite(feet, down, qx, qy):
     """Finite feet and simulated ZMP (|x| <= 1e3 m) give a finite desired ZMP."""
-    SAT.support_input.FixValue(SAT_CTX, np.array([*feet, *down]))
+    SAT.support_input.FixValue(SAT_CTX, np.array(Support(*feet, *down)))
     SAT.simulated_zmp_input.FixValue(SAT_CTX, np.array([qx, qy]))
     assert np.all(np.isfinite(SAT.desired_zmp_output.Eval(SAT_CTX)))

@@ -19,25 +19,29 @@ def _single_right_swing(**fields):
 
 
 def test_fields_and_constants():
-    """GaitState has the 17 fields of the gait_state port in order (adaptive stepping's last); Support the 6."""
+    """GaitState has the fields of the gait_state port in order (adaptive stepping's, then walk-anywhere's);
+    Support its 6 then the soles' yaws; the sizes are the fields' counts."""
     assert GaitState._fields == ("phase", "pivot", "left_x", "left_y", "right_x", "right_y", "kick0_x", "kick0_y",
                                  "radius", "steps_done", "stage", "ref_x", "ref_y",
-                                 "liftoff_t", "recovery", "recovery_steps", "capture")
-    assert GAIT_STATE_SIZE == 17
-    assert Support._fields == ("left_x", "left_y", "right_x", "right_y", "left_down", "right_down")
-    assert SUPPORT_SIZE == 6
+                                 "liftoff_t", "recovery", "recovery_steps", "capture",
+                                 "commanded", "left_yaw", "right_yaw", "kick0_yaw", "landing_x", "landing_y",
+                                 "landing_yaw", "stride_u", "stride_w", "t_touchdown", "last_step_s")
+    assert GAIT_STATE_SIZE == len(GaitState._fields)
+    assert Support._fields == ("left_x", "left_y", "right_x", "right_y", "left_down", "right_down",
+                               "left_yaw", "right_yaw")
+    assert SUPPORT_SIZE == len(Support._fields)
     assert (DOUBLE, SINGLE, LEFT, RIGHT, WALKING, STOPPING, SETTLED) == (0.0, 1.0, 0, 1, 0.0, 1.0, 2.0)
 
 
 def test_gait_state_reads_a_logged_row():
-    """A logged row reads back as GaitState(*row) by name; the paper's 13 values alone leave the other 4 at 0."""
-    row = np.arange(17, dtype=float)
+    """A logged row reads back as GaitState(*row) by name; the paper's 13 values alone leave the others at 0."""
+    row = np.arange(GAIT_STATE_SIZE, dtype=float)
     g = GaitState(*row.tolist())
     assert (g.phase, g.left_y, g.radius, g.ref_y) == (0.0, 3.0, 8.0, 12.0)
     assert (g.liftoff_t, g.recovery, g.recovery_steps, g.capture) == (13.0, 14.0, 15.0, 16.0)
     np.testing.assert_array_equal(np.array(g), row)
     paper = GaitState(*row[:13].tolist())
-    np.testing.assert_array_equal(np.array(paper), np.concatenate([row[:13], np.zeros(4)]))
+    np.testing.assert_array_equal(np.array(paper), np.concatenate([row[:13], np.zeros(GAIT_STATE_SIZE - 13)]))
 
 
 def test_single_support_properties():

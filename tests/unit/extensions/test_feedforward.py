@@ -5,6 +5,7 @@ import pytest
 from pydrake.multibody.tree import JacobianWrtVariable
 from pydrake.systems.analysis import Simulator
 
+from simreg_drake.core.gait import SUPPORT_SIZE, Support
 from simreg_drake.extensions.feedforward import InverseDynamicsFeedForward
 from simreg_drake.plants import mighty
 from tests.helpers.systems import check_pure_and_side_by_side, feedthrough, fix, ports, update_once
@@ -18,7 +19,7 @@ def setup(mighty_ik, mighty_config):
                                     period_s=mighty_config.control_period_s)
     h, y = mighty_config.com_height_m, mighty_config.foot_y_m
     targets = dict(mighty_positions=mighty_ik.initial_positions(), desired_com=[0.0, 0.0, h],
-                   foot_positions=[0.0, y, 0.0, 0.0, -y, 0.0], support=[0.0, y, 0.0, -y, 1.0, 1.0],
+                   foot_positions=[0.0, y, 0.0, 0.0, -y, 0.0], support=list(Support(0.0, y, 0.0, -y, 1.0, 1.0)),
                    desired_zmp=[0.007, 0.0], ik_error=[0.0, 0.0])
     return plant, ff, targets
 
@@ -44,8 +45,9 @@ def ground_wrenches(plant, q, u, soles):
 def test_ports_and_feedthrough(setup):
     """Six inputs -> actuation (20), zmp_offset (2); outputs come from the discrete state (no feedthrough)."""
     _, ff, _ = setup
-    assert ports(ff) == ([("mighty_positions", 27), ("desired_com", 3), ("foot_positions", 6), ("support", 6),
-                          ("desired_zmp", 2), ("ik_error", 2)], [("actuation", 20), ("zmp_offset", 2)])
+    assert ports(ff) == ([("mighty_positions", 27), ("desired_com", 3), ("foot_positions", 6),
+                          ("support", SUPPORT_SIZE), ("desired_zmp", 2), ("ik_error", 2)],
+                         [("actuation", 20), ("zmp_offset", 2)])
     assert not any(feedthrough(ff).values())
 
 
@@ -113,4 +115,5 @@ def test_two_contexts_side_by_side(setup):
     _, ff, targets = setup
     y = targets["foot_positions"][1]
     check_pure_and_side_by_side(ff, lambda: context(ff, targets),
-                                lambda: context(ff, targets, support=[0.0, y, 0.0, -y, 1.0, 0.0]), 0.005, steps=5)
+                                lambda: context(ff, targets, support=list(Support(0.0, y, 0.0, -y, 1.0, 0.0))),
+                                0.005, steps=5)

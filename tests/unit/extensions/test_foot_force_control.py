@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 from pydrake.systems.analysis import Simulator
 
+from simreg_drake.core.gait import SUPPORT_SIZE, Support
 from simreg_drake.errors import ConfigError
 from simreg_drake.extensions.foot_force_control import (FootForceDifferenceControl, desired_left_share,
                                                         force_difference_rate)
@@ -11,7 +12,7 @@ from tests.helpers.systems import check_pure_and_side_by_side, feedthrough, port
 
 LEFT, RIGHT = (0.07, 0.042), (0.0, -0.042)
 FEET = [0.07, 0.042, 0.0, 0.0, -0.042, 0.0]
-DOUBLE = [*LEFT, *RIGHT, 1.0, 1.0]
+DOUBLE = list(Support(*LEFT, *RIGHT, 1.0, 1.0))
 ZMP_75 = (0.0525, 0.021)  # three quarters of the way from the right sole to the left one
 
 
@@ -47,8 +48,8 @@ def _context(system, forces, support=DOUBLE, zmp=ZMP_75, state=None):
 def test_ports_and_feedthrough():
     """Four inputs, one 6-vector output fed through only from foot_positions."""
     s = FootForceDifferenceControl(0.001, 1e-3, 0.2)
-    assert ports(s) == ([("foot_positions", 6), ("support", 6), ("desired_zmp", 2), ("foot_normal_forces", 2)],
-                        [("foot_positions", 6)])
+    assert ports(s) == ([("foot_positions", 6), ("support", SUPPORT_SIZE), ("desired_zmp", 2),
+                         ("foot_normal_forces", 2)], [("foot_positions", 6)])
     assert [s.HasDirectFeedthrough(i, 0) for i in range(4)] == [True, False, False, False]
     assert feedthrough(s)[("foot_positions", "foot_positions")]
 
@@ -89,7 +90,7 @@ def test_simulation_moves_the_soles_apart_and_two_contexts_stay_independent():
 def test_single_support_leaks_the_difference_away():
     """With one sole in the air dz decays to 0 (swing_leak_s) whatever the forces."""
     s = FootForceDifferenceControl(0.001, 1e-3, 0.2, swing_leak_s=0.01)
-    ctx = _context(s, [40.0, 0.0], support=[*LEFT, *RIGHT, 1.0, 0.0], state=[0.004, 40.0, 0.0])
+    ctx = _context(s, [40.0, 0.0], support=list(Support(*LEFT, *RIGHT, 1.0, 0.0)), state=[0.004, 40.0, 0.0])
     Simulator(s, ctx).AdvanceTo(0.1)
     assert abs(ctx.get_discrete_state_vector()[0]) < 1e-6
 
