@@ -66,7 +66,8 @@ from ..sim.results import FullBodyResult, WalkResult
 from ..sim.run import simulate_walking
 from ..viz.markers import PushArrow, WalkMarkers, connect_walk_markers
 from ..viz.recording import recording, set_walk_camera, visualizer_params
-from .controller import LOGGED_PORTS, add_walking_controller, controller_outputs, initialize_feet
+from .controller import (add_walking_controller, command_source, commanded_config, connect_walk_command,
+                         controller_outputs, initialize_feet, logged_ports)
 from .mighty_replay import (IK_RESIDUAL_LOGGED_PORTS, ik_observer_for, mighty_walk_config, validate_mighty_config,
                             walk_length_m)
 
@@ -165,7 +166,7 @@ class FullBodyDiagram(WalkingDiagram):
 def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = None, *,
                                  log_period_s: float | None = None, with_loggers: bool = True,
                                  controller: str = "simreg", schedule=None,
-                                 horizon_s: float | None = None) -> FullBodyDiagram:
+                                 horizon_s: float | None = None, walk_command=None) -> FullBodyDiagram:
     """The controller of Fig. 8 walking mighty's MultibodyPlant (see the module docstring).
 
     Systems: ``plant`` (MultibodyPlant, discrete ``full_body.time_step_s``),
@@ -186,9 +187,14 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
     ``push_force`` (:class:`~simreg_drake.plants.push.PushSpatialForce`)
     pushes the torso at its centre of mass through the plant's applied
     spatial force input; set the pushes per context
-    (``simulate_walking(..., pushes=...)``).
+    (``simulate_walking(..., pushes=...)``).  ``walk_command``: walk-anywhere's command or source (simreg
+    only), as for :func:`~simreg_drake.models.pendulum.build_walking_diagram`; the IK turns the soles by the
+    swing foot's ``foot_yaws``.
     """
     validate_mighty_config(config)
+    if walk_command is not None and controller != "simreg":
+        raise ConfigError(f"walk_command: only the simreg controller walks on command, not {controller!r}")
+    config = commanded_config(config, walk_command)
     fb = config.full_body
     builder = DiagramBuilder()
     plant, scene_graph, instance = add_mighty_dynamic_plant(builder, fb, config.mighty_urdf)
@@ -219,6 +225,7 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
                                          contact_touchdown_theta=fb.contact_touchdown_theta)
         # The transitions read the grounded feet from contact (full_body.contact_touchdown_theta).
         builder.Connect(sensor.foot_contact_output, systems["gait_transition"].foot_contact_input)
+        connect_walk_command(builder, systems, command_source(walk_command))
     elif controller == "zmp-preview":
         if schedule is None or horizon_s is None:
             raise ConfigError("controller zmp-preview: needs a footstep schedule and its horizon_s")
@@ -252,6 +259,8 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
         ik_feet_port = ffd.foot_positions_output
     builder.Connect(ik_feet_port, ik.foot_positions_input)
     builder.Connect(roles["support"], ik.support_input)
+    if config.walk_anywhere.enabled:
+        builder.Connect(systems["swing_foot"].foot_yaws_output, ik.foot_yaws_input)
     if feedforward is not None:
         systems["feedforward"] = feedforward
         builder.Connect(ik.mighty_positions_output, feedforward.mighty_positions_input)
@@ -289,12 +298,12 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
         arrow = builder.AddNamedSystem("push_arrow", PushArrow(meshcat, torso.index(), torso.default_com()))
         builder.Connect(push.external_force_output, arrow.push_force_input)
         builder.Connect(plant.get_body_poses_output_port(), arrow.body_poses_input)
-        set_walk_camera(meshcat, walk_length_m(config), config.com_height_m)
+        set_walk_camera(meshcat, walk_length_m(config, walk_command), config.com_height_m)
 
     period = config.control_period_s if log_period_s is None else log_period_s
     # The measured COM state comes from the estimator here, not from a pendulum.
     ports = [(n, "com_estimator" if s == "plant" else s, p)
-             for n, s, p in (LOGGED_PORTS if controller == "simreg" else ZMP_PREVIEW_LOGGED_PORTS)
+             for n, s, p in (logged_ports(config) if controller == "simreg" else ZMP_PREVIEW_LOGGED_PORTS)
              + FULL_BODY_LOGGED_PORTS + IK_RESIDUAL_LOGGED_PORTS]  # the IK's pose: the plant state
     ports.append(("plant_state", plant, plant.get_state_output_port(instance)))
     ports.append(("net_actuation", plant, plant.get_net_actuation_output_port(instance)))
@@ -317,7 +326,7 @@ def nominal_schedule(config: WalkConfig, duration_s: float):
 
 def run_mighty_dynamic_walk(config: WalkConfig, duration_s: float, meshcat: Meshcat | None = None,
                             progress=None, *, record: bool = True, realtime_rate: float | None = None,
-                            pushes=(), controller: str = "simreg") -> FullBodyResult:
+                            pushes=(), controller: str = "simreg", walk_command=None) -> FullBodyResult:
     """Simulates mighty walking in full dynamics for ``duration_s`` s (see the module docstring).
 
     Fallen when the COM leaves the desired ZMP by 0.3 m, a state is not
@@ -331,10 +340,12 @@ def run_mighty_dynamic_walk(config: WalkConfig, duration_s: float, meshcat: Mesh
         walking = build_mighty_dynamic_diagram(config, meshcat, controller=controller,
                                                schedule=nominal_schedule(config, duration_s), horizon_s=duration_s)
     else:
-        walking = build_mighty_dynamic_diagram(config, meshcat, controller=controller)
+        walking = build_mighty_dynamic_diagram(config, meshcat, controller=controller, walk_command=walk_command)
     with recording(walking.visualizer, record):
         result = simulate_mighty_dynamic(walking, duration_s, progress, realtime_rate, pushes=pushes)
     result.controller = controller
+    if getattr(walk_command, "is_goal", False):
+        result.goal = walk_command.goal_pose
     return result
 
 

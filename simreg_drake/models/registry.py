@@ -28,11 +28,12 @@ class ModelSpec:
       (``schedule`` and ``horizon_s`` for the baseline, ``plant_config`` the
       plant's own configuration for model errors);
     * ``run(config, duration_s, *, meshcat, progress, realtime_rate, pushes,
-      controller)``: build and simulate, into its result;
+      controller, walk_command)``: build and simulate, into its result
+      (``walk_command``: walk-anywhere's goal, command schedule or source, or None);
     * ``simulate(walking, duration_s, *, setup, pushes)``: run a built diagram
       again from a fresh context (the sweeps' trials);
     * ``default_duration_s``: ``walk``'s default; ``controllers``: the
-      controllers it takes; ``takes_pushes``; ``draws`` (a Meshcat view and
+      controllers it takes; ``takes_pushes``; ``takes_commands`` (walk-anywhere's ``walk_command``); ``draws`` (a Meshcat view and
       ``recording.html``); ``model_errors`` (plant mass / COM height errors);
     * sweeps: ``trial_preset()`` (the trial's configuration),
       ``trial_duration_s``, ``sweep_directions``; ``pushed_mass_kg(config)``
@@ -52,6 +53,7 @@ class ModelSpec:
     default_duration_s: float
     controllers: tuple = CONTROLLERS
     takes_pushes: bool = True
+    takes_commands: bool = True
     draws: bool = False
     model_errors: bool = False
     trial_preset: Callable[[], WalkConfig] | None = None
@@ -93,9 +95,9 @@ def _simulate_pendulum(walking, duration_s, *, setup=None, pushes=None):
 
 
 def _run_pendulum(config, duration_s, *, meshcat=None, progress=None, realtime_rate=None, pushes=(),
-                  controller="simreg"):
+                  controller="simreg", walk_command=None):
     return pendulum.run_walk(config, duration_s, progress, pushes=pushes, controller=controller,
-                             realtime_rate=realtime_rate)
+                             realtime_rate=realtime_rate, walk_command=walk_command)
 
 
 # ----------------------------------------------------------------------------
@@ -103,9 +105,9 @@ def _run_pendulum(config, duration_s, *, meshcat=None, progress=None, realtime_r
 
 
 def _run_replay(config, duration_s, *, meshcat=None, progress=None, realtime_rate=None, pushes=(),
-                controller="simreg"):
+                controller="simreg", walk_command=None):
     return mighty_replay.run_mighty_walk(config, duration_s, meshcat, progress, realtime_rate=realtime_rate,
-                                         pushes=pushes, controller=controller)
+                                         pushes=pushes, controller=controller, walk_command=walk_command)
 
 
 def _build_replay(config, *, controller="simreg", schedule=None, horizon_s=None, plant_config=None,
@@ -134,9 +136,9 @@ def _simulate_dynamic(walking, duration_s, *, setup=None, pushes=None):
 
 
 def _run_dynamic(config, duration_s, *, meshcat=None, progress=None, realtime_rate=None, pushes=(),
-                 controller="simreg"):
+                 controller="simreg", walk_command=None):
     return mighty_dynamic.run_mighty_dynamic_walk(config, duration_s, meshcat, progress, realtime_rate=realtime_rate,
-                                                  pushes=pushes, controller=controller)
+                                                  pushes=pushes, controller=controller, walk_command=walk_command)
 
 
 def _mighty_sole(config: WalkConfig) -> tuple:

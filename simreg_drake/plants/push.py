@@ -3,7 +3,9 @@
 Both apply the sum of the pushes (:class:`~simreg_drake.core.push.Push`)
 active at the start of each control tick, held over the tick; the pushes are
 an abstract parameter of the Context, so one built Diagram runs any pushes:
-set them per trial with ``set_pushes(context, pushes)``.
+set them per trial with ``set_pushes(context, pushes)``.  Pushes requested
+while the walk runs (the live panel's buttons) come on the optional
+abstract input ``requested_pushes`` (a tuple of pushes) and are added.
 """
 
 import numpy as np
@@ -21,10 +23,19 @@ class _Pushes(LeafSystem):
     def __init__(self, pushes=()):
         super().__init__()
         self._pushes_index = self.DeclareAbstractParameter(AbstractValue.Make(validate_pushes(pushes)))
+        # Optional: pushes requested during the run (e.g. LiveControlPanel.pushes), added to the parameter's.
+        self.requested_pushes_input = self.DeclareAbstractInputPort("requested_pushes", AbstractValue.Make(()))
 
     def pushes(self, context) -> tuple:
-        """The pushes of this context."""
+        """The pushes of this context (the parameter; see :meth:`active_pushes`)."""
         return context.get_abstract_parameter(self._pushes_index).get_value()
+
+    def active_pushes(self, context) -> tuple:
+        """The parameter's pushes and, when connected, the ``requested_pushes``."""
+        pushes = self.pushes(context)
+        if self.requested_pushes_input.HasValue(context):
+            pushes = pushes + tuple(self.requested_pushes_input.Eval(context))
+        return pushes
 
     def set_pushes(self, context, pushes) -> None:
         """Replaces the pushes of this context (validated)."""
@@ -32,6 +43,9 @@ class _Pushes(LeafSystem):
 
     def _pushes_ticket(self):
         return self.abstract_parameter_ticket(AbstractParameterIndex(self._pushes_index))
+
+    def _pushes_tickets(self) -> set:
+        return {self._pushes_ticket(), self.requested_pushes_input.ticket()}
 
 
 class PushForce(_Pushes):
@@ -55,6 +69,8 @@ class PushForce(_Pushes):
     .. pydrake_system::
 
         name: PushForce
+        input_ports:
+        - requested_pushes (optional)
         output_ports:
         - external_force
     """
@@ -67,7 +83,7 @@ class PushForce(_Pushes):
 
     def _update(self, context, discrete_state):
         discrete_state.get_mutable_vector(self._force_index).SetFromVector(
-            push_force_at(self.pushes(context), context.get_time()))
+            push_force_at(self.active_pushes(context), context.get_time()))
 
 
 class PushSpatialForce(_Pushes):
@@ -88,6 +104,8 @@ class PushSpatialForce(_Pushes):
     .. pydrake_system::
 
         name: PushSpatialForce
+        input_ports:
+        - requested_pushes (optional)
         output_ports:
         - external_force
         - spatial_forces
@@ -97,7 +115,7 @@ class PushSpatialForce(_Pushes):
         super().__init__(pushes)
         self._body_index = body_index
         self._p_BoBq_B = np.asarray(p_BoBq_B, dtype=float).reshape(3)
-        prereq = {self.time_ticket(), self._pushes_ticket()}
+        prereq = {self.time_ticket()} | self._pushes_tickets()
         self.external_force_output = self.DeclareVectorOutputPort(
             "external_force", 2, self._calc_external_force, prerequisites_of_calc=prereq)
         self.spatial_forces_output = self.DeclareAbstractOutputPort(
@@ -105,10 +123,10 @@ class PushSpatialForce(_Pushes):
             self._calc_spatial_forces, prerequisites_of_calc=prereq)
 
     def _calc_external_force(self, context, output):
-        output.SetFromVector(push_force_at(self.pushes(context), context.get_time()))
+        output.SetFromVector(push_force_at(self.active_pushes(context), context.get_time()))
 
     def _calc_spatial_forces(self, context, output):
-        fx, fy = push_force_at(self.pushes(context), context.get_time())
+        fx, fy = push_force_at(self.active_pushes(context), context.get_time())
         if fx == 0.0 and fy == 0.0:
             output.set_value([])
             return

@@ -66,7 +66,8 @@ class LiveControlPanel(LeafSystem):
     Outputs: ``walk_command`` (a :class:`~simreg_drake.core.command.WalkCommand`,
     :data:`~simreg_drake.core.command.WALK_COMMAND_SIZE` floats, from the
     state), ``pushes`` (the tuple of the pushes requested so far, abstract;
-    for :class:`~simreg_drake.blocks.push_requests.RequestedPushForce`) and
+    for the ``requested_pushes`` input of :class:`~simreg_drake.plants.push.PushForce` and
+    :class:`~simreg_drake.plants.push.PushSpatialForce`) and
     ``external_force`` (N, world x/y: their sum at the Context's time).
 
     State (all in the Context): the command, the click counts seen, the

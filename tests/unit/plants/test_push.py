@@ -4,6 +4,7 @@ import math
 
 import numpy as np
 import pytest
+from pydrake.common.value import AbstractValue
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import BodyIndex, SpatialInertia
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
@@ -21,10 +22,10 @@ CFG = WalkConfig().validate()
 
 
 def test_push_force_ports_and_two_contexts():
-    """No input, external_force (2): the force of each context's own pushes at the last tick, held."""
+    """Optional requested_pushes in, external_force (2): the force of each context's pushes at the last tick, held."""
     sys_ = PushForce((Push(0.5, 3.0, -4.0, 0.2),))
-    assert ports(sys_) == ([], [("external_force", 2)])
-    assert feedthrough(sys_) == {}
+    assert ports(sys_) == ([("requested_pushes", 0)], [("external_force", 2)])
+    assert feedthrough(sys_) == {("requested_pushes", "external_force"): False}
     a, b = sys_.CreateDefaultContext(), sys_.CreateDefaultContext()
     for t, f in ((0.4, (0, 0)), (0.5, (3, -4)), (0.699, (3, -4)), (0.7, (0, 0))):
         a.SetTime(t)
@@ -73,7 +74,7 @@ def test_push_spatial_force_accelerates_a_free_body_by_impulse_over_mass():
     plant.mutable_gravity_field().set_gravity_vector([0.0, 0.0, 0.0])
     plant.Finalize()
     push = builder.AddSystem(PushSpatialForce(body.index(), (0.0, 0.0, 0.0), (Push(0.01, 6.0, -8.0, 0.05),)))
-    assert ports(push) == ([], [("external_force", 2), ("spatial_forces", 0)])
+    assert ports(push) == ([("requested_pushes", 0)], [("external_force", 2), ("spatial_forces", 0)])
     builder.Connect(push.spatial_forces_output, plant.get_applied_spatial_force_input_port())
     diagram = builder.Build()
     ctx = diagram.CreateDefaultContext()
@@ -129,3 +130,17 @@ def test_push_gives_the_pendulum_impulse_over_mass():
         assert v == pytest.approx(a / w * math.sinh(w * duration), rel=1e-4)
         if duration == 0.01:
             assert v == pytest.approx(np.array(force) * duration / CFG.mass_kg, rel=1e-3)
+
+
+def test_requested_pushes_add_to_the_parameter_pushes():
+    """Pushes on the optional requested_pushes input add to the Context's own pushes, in both systems."""
+    own, requested = Push(0.5, 10.0, 0.0, 0.1), Push(0.55, 0.0, -4.0, 0.1)
+    for system in (PushForce(pushes=(own,)), PushSpatialForce(body_index=None, pushes=(own,))):
+        ctx = system.CreateDefaultContext()
+        assert system.active_pushes(ctx) == (own,)
+        system.requested_pushes_input.FixValue(ctx, AbstractValue.Make((requested,)))
+        assert system.active_pushes(ctx) == (own, requested)
+        ctx.SetTime(0.56)
+        if isinstance(system, PushForce):
+            update_once(system, ctx)
+        assert system.external_force_output.Eval(ctx).tolist() == pytest.approx([10.0, -4.0])

@@ -10,7 +10,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
-from simreg_drake.blocks.push_requests import RequestedPushForce
+from simreg_drake.plants.push import PushSpatialForce
 from simreg_drake.config import WalkConfig
 from simreg_drake.core.command import StepLimits, WalkCommand, plan_step
 from simreg_drake.core.heading import Pose2
@@ -142,13 +142,13 @@ def test_a_push_button_press_requests_a_push(meshcat, panel):
 
 
 def test_pushes_turn_with_the_heading_and_reach_the_plant_port(meshcat):
-    """With the heading input at 90 deg, 'push forward' pushes to +y; RequestedPushForce passes it on."""
+    """With the heading input at 90 deg, 'push forward' pushes to +y; a PushSpatialForce's requested_pushes adds it."""
     builder = DiagramBuilder()
     panel = builder.AddSystem(LiveControlPanel(meshcat, update_period_s=PERIOD, label_prefix="heading "))
     heading = builder.AddSystem(ConstantVectorSource([math.pi / 2]))
-    force = builder.AddSystem(RequestedPushForce())
+    force = builder.AddSystem(PushSpatialForce(body_index=None))
     builder.Connect(heading.get_output_port(), panel.heading_input)
-    builder.Connect(panel.pushes_output, force.pushes_input)
+    builder.Connect(panel.pushes_output, force.requested_pushes_input)
     diagram = builder.Build()
     try:
         sim = _sim(diagram)
