@@ -441,7 +441,8 @@ class WalkConfig:
         from .core.command import StepLimits
         w = self.walk_anywhere
         return StepLimits.for_walk(self.stride_m, self.foot_y_m, max_yaw_rad=math.radians(w.max_yaw_deg),
-                                   clearance_m=w.clearance_m).validate(self.sole)
+                                   clearance_m=w.clearance_m,
+                                   inner_boundary_offset_m=self.inner_boundary_offset_m).validate(self.sole)
 
     def with_overrides(self, **kwargs) -> "WalkConfig":
         """A validated copy with the given fields replaced."""

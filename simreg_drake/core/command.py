@@ -32,7 +32,7 @@ from typing import NamedTuple
 
 from ..errors import ConfigError
 from .heading import (Pose2, angle_difference, arc_displacement, compose, disjoint_lateral_offset,
-                      relative_pose, to_heading)
+                      inner_boundary_offset, relative_pose, to_heading)
 from .polygon import Sole
 from .push import TIME_EPS_S
 
@@ -269,6 +269,10 @@ class StepLimits(NamedTuple):
     position_tolerance_m: float = 0.005
     yaw_tolerance_rad: float = math.radians(1.0)
     """A foot is at its goal slot within these (m, rad)."""
+    inner_boundary_offset_m: float = 0.0
+    """Eq. (8)'s y-bar offset of the walk (the foot planner's ``inner_boundary_offset_m``): a landing is
+    planned at least this far beside the pivot (grown with the yaw as the foot planner grows it, plus
+    ``clearance_m``), so eq. (8) never holds the foot short of its landing.  0: the soles' clearance only."""
 
     @classmethod
     def for_walk(cls, stride_m: float, foot_y_m: float, **overrides) -> "StepLimits":
@@ -394,8 +398,9 @@ def lateral_range(landing_yaw: float, kick0_yaw: float, kicking_left: bool, limi
     is ``stance_width_m`` + ``max_sideways_m``.
     """
     side = _side(kicking_left)
-    least = max(disjoint_lateral_offset(landing_yaw, sole, side),
-                disjoint_lateral_offset(kick0_yaw, sole, side)) + limits.clearance_m
+    least = max(disjoint_lateral_offset(landing_yaw, sole, side), disjoint_lateral_offset(kick0_yaw, sole, side),
+                inner_boundary_offset(limits.inner_boundary_offset_m, (landing_yaw, kick0_yaw), sole, side)
+                if limits.inner_boundary_offset_m > 0.0 else 0.0) + limits.clearance_m
     return least, max(least, limits.stance_width_m + limits.max_sideways_m)
 
 

@@ -161,6 +161,42 @@ def connect_walk_command(builder: DiagramBuilder, systems: dict, source=None):
     return source
 
 
+def add_live_panel(builder: DiagramBuilder, systems: dict, meshcat, push_system):
+    """``walk --interactive``: a :class:`~simreg_drake.viz.live_control.LiveControlPanel` on ``meshcat`` as
+    the ``walk_command`` source, its pushes along the gait transition's ``heading`` into ``push_system``'s
+    ``requested_pushes`` (a :class:`~simreg_drake.plants.push.PushForce` or ``PushSpatialForce``).
+    Returns the panel (also ``systems["walk_command_source"]``)."""
+    from ..errors import ConfigError
+    from ..viz.live_control import LiveControlPanel
+    if meshcat is None:
+        raise ConfigError("--interactive: needs a Meshcat (--meshcat)")
+    panel = connect_walk_command(builder, systems, LiveControlPanel(meshcat))
+    builder.Connect(systems["gait_transition"].heading_output, panel.heading_input)
+    builder.Connect(panel.pushes_output, push_system.requested_pushes_input)
+    return panel
+
+
+def add_panel_pushes(walking, context, result) -> None:
+    """Appends the pushes the live panel requested during the run to ``result.pushes`` and its events (they
+    live in the panel's state)."""
+    from ..sim.run import add_push_events
+    panel = walking.system("walk_command_source")
+    requested = panel.pushes(walking.diagram.GetSubsystemContext(panel, context))
+    if requested:
+        scripted = tuple(result.pushes)
+        result.events = [e for e in result.events if e["event"] != "push"]
+        add_push_events(result, scripted + tuple(requested))
+
+
+def add_goal_marker(builder: DiagramBuilder, markers, walk_command) -> None:
+    """Shows a goal ``walk_command``'s pose on the markers' ``goal_pose`` (nothing for another command)."""
+    if not getattr(walk_command, "is_goal", False):
+        return
+    from pydrake.systems.primitives import ConstantVectorSource
+    goal = builder.AddNamedSystem("goal_pose", ConstantVectorSource(list(walk_command.goal_pose)))
+    builder.Connect(goal.get_output_port(), markers.goal_pose_input)
+
+
 def command_source(walk_command):
     """The ``walk_command`` source system for a runner's ``walk_command`` argument.
 

@@ -66,8 +66,9 @@ from ..sim.results import FullBodyResult, WalkResult
 from ..sim.run import simulate_walking
 from ..viz.markers import PushArrow, WalkMarkers, connect_walk_markers
 from ..viz.recording import recording, set_walk_camera, visualizer_params
-from .controller import (add_walking_controller, command_source, commanded_config, connect_walk_command,
-                         controller_outputs, initialize_feet, logged_ports)
+from .controller import (add_goal_marker, add_live_panel, add_panel_pushes, add_walking_controller,
+                         command_source, commanded_config, connect_walk_command, controller_outputs, initialize_feet,
+                         logged_ports)
 from .mighty_replay import (IK_RESIDUAL_LOGGED_PORTS, ik_observer_for, mighty_walk_config, validate_mighty_config,
                             walk_length_m)
 
@@ -166,7 +167,8 @@ class FullBodyDiagram(WalkingDiagram):
 def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = None, *,
                                  log_period_s: float | None = None, with_loggers: bool = True,
                                  controller: str = "simreg", schedule=None,
-                                 horizon_s: float | None = None, walk_command=None) -> FullBodyDiagram:
+                                 horizon_s: float | None = None, walk_command=None,
+                                 interactive: bool = False) -> FullBodyDiagram:
     """The controller of Fig. 8 walking mighty's MultibodyPlant (see the module docstring).
 
     Systems: ``plant`` (MultibodyPlant, discrete ``full_body.time_step_s``),
@@ -189,12 +191,13 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
     spatial force input; set the pushes per context
     (``simulate_walking(..., pushes=...)``).  ``walk_command``: walk-anywhere's command or source (simreg
     only), as for :func:`~simreg_drake.models.pendulum.build_walking_diagram`; the IK turns the soles by the
-    swing foot's ``foot_yaws``.
+    swing foot's ``foot_yaws``.  ``interactive`` (needs ``meshcat``): the live panel is the source, its push
+    buttons push the torso.
     """
     validate_mighty_config(config)
-    if walk_command is not None and controller != "simreg":
+    if (walk_command is not None or interactive) and controller != "simreg":
         raise ConfigError(f"walk_command: only the simreg controller walks on command, not {controller!r}")
-    config = commanded_config(config, walk_command)
+    config = commanded_config(config, True if interactive else walk_command)
     fb = config.full_body
     builder = DiagramBuilder()
     plant, scene_graph, instance = add_mighty_dynamic_plant(builder, fb, config.mighty_urdf)
@@ -225,7 +228,10 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
                                          contact_touchdown_theta=fb.contact_touchdown_theta)
         # The transitions read the grounded feet from contact (full_body.contact_touchdown_theta).
         builder.Connect(sensor.foot_contact_output, systems["gait_transition"].foot_contact_input)
-        connect_walk_command(builder, systems, command_source(walk_command))
+        if interactive:
+            add_live_panel(builder, systems, meshcat, push)
+        else:
+            connect_walk_command(builder, systems, command_source(walk_command))
     elif controller == "zmp-preview":
         if schedule is None or horizon_s is None:
             raise ConfigError("controller zmp-preview: needs a footstep schedule and its horizon_s")
@@ -295,6 +301,7 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
         if controller == "simreg":
             markers = builder.AddNamedSystem("markers", WalkMarkers(meshcat, config.sole, config.com_height_m))
             connect_walk_markers(builder, markers, systems)
+            add_goal_marker(builder, markers, walk_command)
         arrow = builder.AddNamedSystem("push_arrow", PushArrow(meshcat, torso.index(), torso.default_com()))
         builder.Connect(push.external_force_output, arrow.push_force_input)
         builder.Connect(plant.get_body_poses_output_port(), arrow.body_poses_input)
@@ -326,7 +333,8 @@ def nominal_schedule(config: WalkConfig, duration_s: float):
 
 def run_mighty_dynamic_walk(config: WalkConfig, duration_s: float, meshcat: Meshcat | None = None,
                             progress=None, *, record: bool = True, realtime_rate: float | None = None,
-                            pushes=(), controller: str = "simreg", walk_command=None) -> FullBodyResult:
+                            pushes=(), controller: str = "simreg", walk_command=None,
+                            interactive: bool = False) -> FullBodyResult:
     """Simulates mighty walking in full dynamics for ``duration_s`` s (see the module docstring).
 
     Fallen when the COM leaves the desired ZMP by 0.3 m, a state is not
@@ -340,7 +348,8 @@ def run_mighty_dynamic_walk(config: WalkConfig, duration_s: float, meshcat: Mesh
         walking = build_mighty_dynamic_diagram(config, meshcat, controller=controller,
                                                schedule=nominal_schedule(config, duration_s), horizon_s=duration_s)
     else:
-        walking = build_mighty_dynamic_diagram(config, meshcat, controller=controller, walk_command=walk_command)
+        walking = build_mighty_dynamic_diagram(config, meshcat, controller=controller, walk_command=walk_command,
+                                               interactive=interactive)
     with recording(walking.visualizer, record):
         result = simulate_mighty_dynamic(walking, duration_s, progress, realtime_rate, pushes=pushes)
     result.controller = controller

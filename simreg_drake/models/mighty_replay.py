@@ -28,8 +28,8 @@ from ..sim.results import ReplayResult
 from ..sim.run import simulate_walking
 from ..viz.markers import WalkMarkers, connect_walk_markers
 from ..viz.recording import recording, set_walk_camera, visualizer_params
-from .controller import (add_walking_controller, command_source, commanded_config, connect_walk_command,
-                         initialize_feet, logged_ports)
+from .controller import (add_goal_marker, add_live_panel, add_panel_pushes, add_walking_controller,
+                         command_source, commanded_config, connect_walk_command, initialize_feet, logged_ports)
 
 IK_RESIDUAL_LOGGED_PORTS = (("ik_residuals", "ik_observer", "residuals"),)
 """The IK's residuals [COM, soles] (m, one port), logged by the replay and by the full body (whose pose the plant
@@ -236,7 +236,7 @@ def walk_length_m(config: WalkConfig, walk_command=None) -> float:
 def build_mighty_replay_diagram(config: WalkConfig, meshcat: Meshcat | None = None, *,
                                 log_period_s: float | None = None, set_camera: bool = True,
                                 validate: bool = True, with_loggers: bool = True,
-                                walk_command=None) -> MightyReplayDiagram:
+                                walk_command=None, interactive: bool = False) -> MightyReplayDiagram:
     """The pendulum walk of Fig. 8 with mighty following it by IK (Fig. 13).
 
     Systems: the pendulum walk of :func:`~simreg_drake.models.pendulum.build_walking_diagram`
@@ -252,17 +252,18 @@ def build_mighty_replay_diagram(config: WalkConfig, meshcat: Meshcat | None = No
     period).  ``validate``: refuse a stride mighty cannot reach
     (:func:`validate_mighty_config`).  ``walk_command``: walk-anywhere's command or source, as for
     :func:`~simreg_drake.models.pendulum.build_walking_diagram`; the IK then turns the soles by the swing
-    foot's ``foot_yaws``.
+    foot's ``foot_yaws``.  ``interactive`` (needs ``meshcat``): the live panel is the source, its push
+    buttons push the pendulum the replay follows.
     """
     if validate:
         validate_mighty_config(config)
     else:
         config.validate()
-    config = c = commanded_config(config, walk_command)
+    config = c = commanded_config(config, True if interactive else walk_command)
     builder = DiagramBuilder()
     pendulum = builder.AddNamedSystem("plant", InvertedPendulumPlant(
         gravity_mps2=c.gravity_mps2, com_height_m=c.com_height_m, mass_kg=c.mass_kg,
-        initial_com_m=c.initial_com_m))
+        initial_com_m=c.initial_com_m, optional_external_force=not interactive))
     systems = add_walking_controller(builder, config, pendulum.com_state_output, pendulum.zmp_input)
     systems["plant"] = pendulum
 
@@ -280,7 +281,13 @@ def build_mighty_replay_diagram(config: WalkConfig, meshcat: Meshcat | None = No
     builder.Connect(gait.support_output, ik.support_input)
     if c.walk_anywhere.enabled:
         builder.Connect(swing.foot_yaws_output, ik.foot_yaws_input)
-    connect_walk_command(builder, systems, command_source(walk_command))
+    if interactive:
+        from ..plants.push import PushForce
+        push = systems["push_force"] = builder.AddNamedSystem("push_force", PushForce(period_s=c.control_period_s))
+        builder.Connect(push.external_force_output, pendulum.external_force_input)
+        add_live_panel(builder, systems, meshcat, push)
+    else:
+        connect_walk_command(builder, systems, command_source(walk_command))
     to_pose = builder.AddNamedSystem("mighty_to_pose", MultibodyPositionToGeometryPose(plant))
     builder.Connect(ik.mighty_positions_output, to_pose.get_input_port())
     builder.Connect(to_pose.get_output_port(), scene_graph.get_source_pose_port(plant.get_source_id()))
@@ -291,6 +298,7 @@ def build_mighty_replay_diagram(config: WalkConfig, meshcat: Meshcat | None = No
         visualizer.set_name("meshcat_visualizer")
         markers = builder.AddNamedSystem("markers", WalkMarkers(meshcat, c.sole, c.com_height_m))
         connect_walk_markers(builder, markers, systems)
+        add_goal_marker(builder, markers, walk_command)
         if set_camera:
             set_walk_camera(meshcat, walk_length_m(config, walk_command), c.com_height_m)
 
@@ -306,7 +314,7 @@ def build_mighty_replay_diagram(config: WalkConfig, meshcat: Meshcat | None = No
 
 def run_mighty_walk(config: WalkConfig, duration_s: float, meshcat: Meshcat | None = None, progress=None, *,
                     record: bool = True, realtime_rate: float | None = None, pushes=(),
-                    controller: str = "simreg", walk_command=None) -> ReplayResult:
+                    controller: str = "simreg", walk_command=None, interactive: bool = False) -> ReplayResult:
     """Simulates the pendulum walk for ``duration_s`` s and replays it on mighty.
 
     The same run as :func:`~simreg_drake.models.pendulum.run_walk` (same
@@ -325,9 +333,11 @@ def run_mighty_walk(config: WalkConfig, duration_s: float, meshcat: Meshcat | No
                           "mighty-dynamic")
     if controller != "simreg":
         raise ConfigError(f"--controller: {controller} is not available for --model mighty (only simreg)")
-    walking = build_mighty_replay_diagram(config, meshcat, walk_command=walk_command)
+    walking = build_mighty_replay_diagram(config, meshcat, walk_command=walk_command, interactive=interactive)
     with recording(walking.visualizer, record):
         base, context, data = simulate_walking(walking, duration_s, progress, realtime_rate)
+    if interactive:
+        add_panel_pushes(walking, context, base)
     ik = walking.system("ik_observer")
     q_idx, lower, upper = ik.joint_limits()
     q = data["mighty_positions"]

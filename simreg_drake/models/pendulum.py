@@ -19,8 +19,8 @@ from ..plants.push import PushForce
 from ..sim.diagram import WalkingDiagram, add_port_loggers
 from ..sim.results import WalkResult
 from ..sim.run import check_duration, simulate_walking
-from .controller import (add_walking_controller, command_source, commanded_config, connect_walk_command,
-                         initialize_feet, logged_ports)
+from .controller import (add_goal_marker, add_panel_pushes, add_live_panel, add_walking_controller, command_source,
+                         commanded_config, connect_walk_command, initialize_feet, logged_ports)
 
 CONTROLLERS = ("simreg", "zmp-preview")
 """``simreg``: the simulated regulator (the paper); ``zmp-preview``: the time-slaved baseline."""
@@ -55,7 +55,7 @@ def _add_pendulum(builder: DiagramBuilder, config: WalkConfig, plant_config: Wal
 
 def build_walking_diagram(config: WalkConfig, meshcat=None, log_period_s: float | None = None,
                           with_loggers: bool = True, plant_config: WalkConfig | None = None,
-                          walk_command=None) -> PendulumWalkingDiagram:
+                          walk_command=None, interactive: bool = False) -> PendulumWalkingDiagram:
     """The paper's controller (Fig. 8) driving the inverted pendulum of section IV.
 
     Systems are named ``plant``, ``simulated_regulator``, ``zmp_saturator``,
@@ -79,13 +79,26 @@ def build_walking_diagram(config: WalkConfig, meshcat=None, log_period_s: float 
     schedule, or a source system; :func:`~simreg_drake.models.controller.command_source`)
     drives the commanded controller; with ``walk_anywhere.enabled`` and no
     ``walk_command`` the Diagram has an input port ``walk_command`` (8).
+    ``interactive`` (needs ``meshcat``): the live panel
+    (:func:`~simreg_drake.models.controller.add_live_panel`) is the source.
+    With a ``meshcat`` the walk's markers are drawn
+    (:class:`~simreg_drake.viz.markers.WalkMarkers`, ``markers``).
     """
-    config = commanded_config(config.validate(), walk_command)
+    config = commanded_config(config.validate(), True if interactive else walk_command)
     builder = DiagramBuilder()
     plant, push = _add_pendulum(builder, config, plant_config)
     systems = add_walking_controller(builder, config, plant.com_state_output, plant.zmp_input)
     systems.update(plant=plant, push_force=push)
-    connect_walk_command(builder, systems, command_source(walk_command))
+    if interactive:
+        add_live_panel(builder, systems, meshcat, push)
+    else:
+        connect_walk_command(builder, systems, command_source(walk_command))
+    if meshcat is not None:
+        from ..viz.markers import WalkMarkers, connect_walk_markers
+        markers = systems["markers"] = builder.AddNamedSystem("markers", WalkMarkers(
+            meshcat, config.sole, config.com_height_m))
+        connect_walk_markers(builder, markers, systems)
+        add_goal_marker(builder, markers, walk_command)
     period = config.control_period_s if log_period_s is None else log_period_s
     loggers = add_port_loggers(builder, systems, logged_ports(config) if with_loggers else (), period)
     diagram = builder.Build()
@@ -121,7 +134,8 @@ def nominal_schedule(config: WalkConfig, duration_s: float) -> FootstepSchedule:
 
 
 def run_walk(config: WalkConfig, duration_s: float, progress=None, pushes=(), controller: str = "simreg",
-             meshcat=None, realtime_rate: float | None = None, walk_command=None) -> WalkResult:
+             meshcat=None, realtime_rate: float | None = None, walk_command=None,
+             interactive: bool = False) -> WalkResult:
     """Simulates the pendulum walk for ``duration_s`` seconds and returns its logs.
 
     ``pushes`` (:class:`~simreg_drake.core.push.Push` es) push the
@@ -139,16 +153,19 @@ def run_walk(config: WalkConfig, duration_s: float, progress=None, pushes=(), co
     """
     config.validate()
     check_duration(duration_s)
-    if walk_command is not None and controller != "simreg":
+    if (walk_command is not None or interactive) and controller != "simreg":
         raise ConfigError(f"walk_command: only the simreg controller walks on command, not {controller!r}")
     if controller == "simreg":
-        walking = build_walking_diagram(config, walk_command=walk_command)
+        walking = build_walking_diagram(config, meshcat if interactive else None, walk_command=walk_command,
+                                        interactive=interactive)
     elif controller == "zmp-preview":
         walking = build_zmp_preview_diagram(config, nominal_schedule(config, duration_s), duration_s)
     else:
         raise ConfigError(f"controller: must be one of {CONTROLLERS}, got {controller!r}")
-    result = simulate_walking(walking, duration_s, progress, realtime_rate, pushes=pushes)[0]
+    result, context, _ = simulate_walking(walking, duration_s, progress, realtime_rate, pushes=pushes)
     result.controller = controller
+    if interactive:
+        add_panel_pushes(walking, context, result)
     if walk_command is not None and getattr(walk_command, "is_goal", False):
         result.goal = walk_command.goal_pose
     return result

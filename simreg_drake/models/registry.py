@@ -95,9 +95,9 @@ def _simulate_pendulum(walking, duration_s, *, setup=None, pushes=None):
 
 
 def _run_pendulum(config, duration_s, *, meshcat=None, progress=None, realtime_rate=None, pushes=(),
-                  controller="simreg", walk_command=None):
-    return pendulum.run_walk(config, duration_s, progress, pushes=pushes, controller=controller,
-                             realtime_rate=realtime_rate, walk_command=walk_command)
+                  controller="simreg", walk_command=None, interactive=False):
+    return pendulum.run_walk(config, duration_s, progress, pushes=pushes, controller=controller, meshcat=meshcat,
+                             realtime_rate=realtime_rate, walk_command=walk_command, interactive=interactive)
 
 
 # ----------------------------------------------------------------------------
@@ -105,9 +105,10 @@ def _run_pendulum(config, duration_s, *, meshcat=None, progress=None, realtime_r
 
 
 def _run_replay(config, duration_s, *, meshcat=None, progress=None, realtime_rate=None, pushes=(),
-                controller="simreg", walk_command=None):
+                controller="simreg", walk_command=None, interactive=False):
     return mighty_replay.run_mighty_walk(config, duration_s, meshcat, progress, realtime_rate=realtime_rate,
-                                         pushes=pushes, controller=controller, walk_command=walk_command)
+                                         pushes=pushes, controller=controller, walk_command=walk_command,
+                                         interactive=interactive)
 
 
 def _build_replay(config, *, controller="simreg", schedule=None, horizon_s=None, plant_config=None,
@@ -136,9 +137,10 @@ def _simulate_dynamic(walking, duration_s, *, setup=None, pushes=None):
 
 
 def _run_dynamic(config, duration_s, *, meshcat=None, progress=None, realtime_rate=None, pushes=(),
-                 controller="simreg", walk_command=None):
+                 controller="simreg", walk_command=None, interactive=False):
     return mighty_dynamic.run_mighty_dynamic_walk(config, duration_s, meshcat, progress, realtime_rate=realtime_rate,
-                                                  pushes=pushes, controller=controller, walk_command=walk_command)
+                                                  pushes=pushes, controller=controller, walk_command=walk_command,
+                                                  interactive=interactive)
 
 
 def _mighty_sole(config: WalkConfig) -> tuple:

@@ -10,8 +10,8 @@ from pydrake.geometry import Box, Cylinder, Meshcat, MeshcatCone, MeshcatVisuali
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.systems.framework import EventStatus, LeafSystem
 
-from ..core.gait import SUPPORT_SIZE, Support
-from ..core.polygon import Sole, sole_polygon
+from ..core.gait import SUPPORT_SIZE, Support, support_region
+from ..core.polygon import Sole
 from ..errors import ConfigError
 
 RED = Rgba(0.9, 0.05, 0.05, 1.0)
@@ -25,9 +25,23 @@ SUPPORT_Z_M = 0.001
 """Height of the support region's top face above the ground (m): above the grid, below the soles' edges."""
 SUPPORT_THICKNESS_M = 0.001
 FOOTPRINT_Z_M = 0.0025
+GOAL_Z_M = 0.003
+"""Height of the goal arrow's centre above the ground (m): over the support region and the footprints."""
+GOAL_SHAFT_M = (0.10, 0.012)
+"""The goal arrow's shaft (m): length from the goal point along its yaw, width."""
+GOAL_HEAD_M = (0.035, 0.04)
+"""The goal arrow's head (m): length beyond the shaft, width at its base."""
+GOAL_THICKNESS_M = 0.002
+GOAL_DISC_RADIUS_M = 0.015
+"""A disc at the goal point itself, the arrow's tail."""
+MAX_FAN_TRIANGLES = 6
+"""Triangles of the double-support region's fan: the hull of two rectangles has at most 8 vertices."""
 _MIN_SCALE = 1e-6
 MARKER_RENDER_ORDER = 10
 """three.js render order of the COM and ZMP balls: after the robot, which they are drawn over."""
+
+UNIT_TRIANGLE = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]])
+"""The unit right triangle's vertices (x, y), counter-clockwise: the fan's mesh before its affine map."""
 
 
 def _rot_z(R2: np.ndarray) -> RotationMatrix:
@@ -35,22 +49,49 @@ def _rot_z(R2: np.ndarray) -> RotationMatrix:
     return RotationMatrix(np.array([[R2[0, 0], R2[0, 1], 0.0], [R2[1, 0], R2[1, 1], 0.0], [0.0, 0.0, 1.0]]))
 
 
-def bridge_parallelogram(left_xy, right_xy, toe: float, heel: float, side: float):
-    """The parallelogram that joins two equal sole rectangles into their convex hull.
+def flat_prism(outline_xy, thickness: float):
+    """(vertices (3, 2n), faces (3, m) int32) of a convex outline extruded down from z = 0 to -``thickness``.
 
-    For soles R and R + d (d = right - left), hull(R u (R + d)) = R (+) [0, d]
-    (Minkowski sum) = R u (R + d) u P, where P = {v- + a (v+ - v-) + b d :
-    a, b in [0, 1]} and v+, v- are R's corners farthest along +-n, n
-    perpendicular to d (a diagonal of R).  Returns (origin v- (2,), side
-    vectors (2, 2) as columns [v+ - v-, d]), m, world x/y.
+    ``outline_xy`` (n, 2), counter-clockwise seen from +z; the top face at
+    z = 0 faces up, the bottom down, the sides out (for
+    ``Meshcat.SetTriangleMesh``).
     """
-    left_xy = np.asarray(left_xy, dtype=float)
-    d = np.asarray(right_xy, dtype=float) - left_xy
-    corners = sole_polygon(left_xy, toe, heel, side)
-    n = np.array([-d[1], d[0]])
-    proj = corners @ n
-    v_minus, v_plus = corners[int(np.argmin(proj))], corners[int(np.argmax(proj))]
-    return v_minus, np.column_stack([v_plus - v_minus, d])
+    xy = np.asarray(outline_xy, dtype=float)
+    n = len(xy)
+    top = np.column_stack([xy, np.zeros(n)])
+    bottom = np.column_stack([xy, np.full(n, -float(thickness))])
+    faces = [(0, i, i + 1) for i in range(1, n - 1)]  # top fan, CCW from above
+    faces += [(n, n + i + 1, n + i) for i in range(1, n - 1)]  # bottom, CCW from below
+    for i in range(n):
+        j = (i + 1) % n
+        faces += [(i, n + i, n + j), (i, n + j, j)]
+    return np.asfortranarray(np.vstack([top, bottom]).T), np.asfortranarray(np.array(faces, dtype=np.int32).T)
+
+
+def sole_box_transform(pose, sole: Sole, z: float = SUPPORT_Z_M - 0.5 * SUPPORT_THICKNESS_M) -> RigidTransform:
+    """Pose of a sole's box (a ``Box(toe + heel, 2 side, ...)``, centred) for a foot pose (x, y, yaw; m, m, rad).
+
+    The box's centre is (toe - heel) / 2 ahead of the foot point along the
+    yaw, at height ``z`` (m); its x axis along the yaw.  At yaw 0 the
+    rotation is the identity, exactly.
+    """
+    toe, heel, _ = sole
+    yaw = float(pose[2])
+    dx = 0.5 * (toe - heel)
+    c, s = math.cos(yaw), math.sin(yaw)
+    return RigidTransform(RotationMatrix.MakeZRotation(yaw),
+                          [float(pose[0]) + c * dx, float(pose[1]) + s * dx, float(z)])
+
+
+def footprint_transform(pose, z: float = FOOTPRINT_Z_M) -> RigidTransform:
+    """Pose of a footprint outline (drawn around its foot point in the sole's frame) for a foot pose (x, y, yaw)."""
+    return RigidTransform(RotationMatrix.MakeZRotation(float(pose[2])), [float(pose[0]), float(pose[1]), float(z)])
+
+
+def goal_transform(goal_pose, z: float = GOAL_Z_M) -> RigidTransform:
+    """Pose of the goal arrow (its x axis along the arrow, the goal point at its origin) for a goal (x, y, yaw)."""
+    return RigidTransform(RotationMatrix.MakeZRotation(float(goal_pose[2])),
+                          [float(goal_pose[0]), float(goal_pose[1]), float(z)])
 
 
 def parallelogram_transforms(origin, sides):
@@ -59,7 +100,11 @@ def parallelogram_transforms(origin, sides):
     The unit square [0, 1]^2 goes to origin + sides @ [a, b]: sides = U S V^T
     (singular value decomposition, U and V^T proper rotations), so a rotation
     V^T, a non-uniform scale S and a rotation U plus the translation: rigid
-    transforms and a ``scale`` property, both of which Meshcat records.
+    transforms and a ``scale`` property, both of which Meshcat records.  A
+    reflection (det(sides) < 0) is avoided by swapping the sides, which
+    spans the same parallelogram (and the same triangle, origin + the two
+    sides, for :func:`triangle_transforms`), so the z scale stays +1 and
+    the faces keep facing up.
     """
     A = np.asarray(sides, dtype=float)
     if np.linalg.det(A) < 0.0:
@@ -68,9 +113,43 @@ def parallelogram_transforms(origin, sides):
     if np.linalg.det(U) < 0.0:  # det(A) >= 0: U and Vt are both improper; flip both
         U[:, 1] *= -1.0
         Vt[1, :] *= -1.0
+    if np.linalg.det(Vt) < 0.0:  # only for a degenerate A (S[1] = 0): that row does not count
+        Vt[1, :] *= -1.0
     X_outer = RigidTransform(_rot_z(U), [float(origin[0]), float(origin[1]), 0.0])
     scale = [max(float(S[0]), _MIN_SCALE), max(float(S[1]), _MIN_SCALE), 1.0]
     return X_outer, scale, RigidTransform(_rot_z(Vt))
+
+
+def triangle_transforms(a, b, c):
+    """(X_outer, scale (3,), X_inner): outer * scale * inner maps :data:`UNIT_TRIANGLE` onto triangle a, b, c.
+
+    The affine map p -> a + [b - a, c - a] p of the unit right triangle,
+    decomposed as in :func:`parallelogram_transforms` (rotation, ``scale``
+    property, rotation: recordable).  For a counter-clockwise a, b, c the
+    unit vertices (0, 0), (1, 0), (0, 1) go to a, b, c; for a clockwise one
+    (a reflection) to a, c, b: the same triangle, without a negative scale.
+    """
+    a = np.asarray(a, dtype=float)[:2]
+    return parallelogram_transforms(a, np.column_stack([np.asarray(b, dtype=float)[:2] - a,
+                                                        np.asarray(c, dtype=float)[:2] - a]))
+
+
+def affine_matrix(X_outer: RigidTransform, scale, X_inner: RigidTransform) -> np.ndarray:
+    """The 4 x 4 matrix X_outer * diag(scale, 1) * X_inner that Meshcat draws for the three nested frames."""
+    return X_outer.GetAsMatrix4() @ np.diag([*map(float, scale), 1.0]) @ X_inner.GetAsMatrix4()
+
+
+def fan_triangles(polygon) -> np.ndarray:
+    """The fan of a convex polygon ((n, 2), m) from its vertex 0: (n - 2, 3, 2), triangles (v0, v_i, v_i+1).
+
+    The triangles cover the polygon exactly, without overlap, in its
+    orientation (counter-clockwise for a hull of
+    :func:`~simreg_drake.core.polygon.convex_hull`).
+    """
+    P = np.asarray(polygon, dtype=float).reshape(-1, 2)
+    if len(P) < 3:
+        return np.zeros((0, 3, 2))
+    return np.array([[P[0], P[i], P[i + 1]] for i in range(1, len(P) - 1)])
 
 
 class WalkMarkers(LeafSystem):
@@ -84,25 +163,35 @@ class WalkMarkers(LeafSystem):
       hidden when unconnected);
     * magenta area: the support region, the convex hull of the grounded
       soles (each ``sole``: ``toe_m`` ahead, ``heel_m`` behind and
-      ``side_m`` to each side of its foot point);
+      ``side_m`` to each side of its foot point, turned by its yaw);
     * dark outlines: the footprints, each sole's rectangle at its foot's
-      standing position (``support`` x/y).
+      standing pose (``support`` x/y and yaw);
+    * green arrow: the goal pose (``goal_pose`` input, optional), a disc at
+      the goal point and an arrow along its yaw; hidden when unconnected.
 
-    Inputs (m, world x/y): ``reference_com`` (2), ``simulated_zmp`` (2),
-    ``desired_zmp`` (2), ``support`` (6: left x, y, right x, y, left
-    grounded, right grounded) and the optional ``desired_com`` (3, x, y, z).
+    Inputs (m, world x/y; rad): ``reference_com`` (2), ``simulated_zmp`` (2),
+    ``desired_zmp`` (2), ``support`` (:data:`~simreg_drake.core.gait.SUPPORT_SIZE`,
+    a :class:`~simreg_drake.core.gait.Support`: left x, y, right x, y, left
+    grounded, right grounded, left yaw, right yaw), the optional
+    ``desired_com`` (3, x, y, z) and the optional ``goal_pose`` (3, x, y,
+    yaw).
 
     The balls are drawn on top of everything (no depth test), so they show
     inside the robot.  Every object is created once, in the constructor, under ``prefix``;
-    the publish events only move them (``SetTransform``) and switch them on
-    and off (``SetProperty`` "visible"), always with ``time_in_recording``,
-    so a recording started with ``Meshcat.StartRecording`` (or
-    ``MeshcatVisualizer.StartRecording``, which records into the same
-    Meshcat animation) replays them with the robot.  The support region is
-    exact and recordable: one thin magenta box per sole, shown while that
-    sole is grounded, and in double support a parallelogram bridging them
-    (see :func:`bridge_parallelogram`), drawn as a unit square under a
-    rotation, a ``scale`` property and a rotation.
+    the publish events only move them (``SetTransform``), scale them
+    (``SetProperty`` "scale") and switch them on and off (``SetProperty``
+    "visible"), always with ``time_in_recording``, so a recording started
+    with ``Meshcat.StartRecording`` (or ``MeshcatVisualizer.StartRecording``,
+    which records into the same Meshcat animation) replays them with the
+    robot.  The support region is exact and recordable: one thin magenta
+    box per sole, turned by its yaw and shown while that sole is grounded,
+    and in double support (the ``bridge`` group) the soles' convex hull (up to 8 vertices when the
+    yaws differ) as a fan of up to :data:`MAX_FAN_TRIANGLES` triangles from
+    its vertex 0 (:func:`fan_triangles`), each a thin unit right triangle
+    under a rotation, a ``scale`` property and a rotation
+    (:func:`triangle_transforms`); the unused triangles are hidden.  At
+    yaw 0 it is the paper's region, the same picture as the former
+    parallelogram bridge.
 
     Publishes every ``publish_period_s`` (default: MeshcatVisualizer's,
     so the markers land on the recording's frames) and on ForcedPublish.
@@ -118,6 +207,7 @@ class WalkMarkers(LeafSystem):
         - desired_zmp
         - support
         - desired_com (optional)
+        - goal_pose (optional)
     """
 
     def __init__(self, meshcat: Meshcat, sole: Sole, com_height_m: float, *, prefix: str = "/drake/markers",
@@ -141,19 +231,29 @@ class WalkMarkers(LeafSystem):
             "desired_com": f"{p}/desired_com",
             "left_sole": f"{p}/support/left_sole",
             "right_sole": f"{p}/support/right_sole",
-            "bridge": f"{p}/support/bridge",
-            "bridge_scale": f"{p}/support/bridge/scale",
-            "bridge_rotation": f"{p}/support/bridge/scale/rotation",
-            "bridge_square": f"{p}/support/bridge/scale/rotation/square",
             "left_footprint": f"{p}/footprints/left",
             "right_footprint": f"{p}/footprints/right",
+            "bridge": f"{p}/support/bridge",
+            "goal": f"{p}/goal",
         }
-        """Meshcat path of each marker (the ones moved or toggled by the publish events)."""
+        """Meshcat path of each marker (the ones moved or toggled by the publish events).
+
+        ``bridge`` is the double-support fan's group (shown in double
+        support); its triangle ``i`` (0 to :data:`MAX_FAN_TRIANGLES` - 1) is
+        ``fan_{i}`` (moved and toggled), ``fan_{i}_scale`` (scaled),
+        ``fan_{i}_rotation`` (turned) and ``fan_{i}_mesh`` (the unit triangle)."""
+        for i in range(MAX_FAN_TRIANGLES):
+            base = f"{p}/support/bridge/{i}"
+            self.paths[f"fan_{i}"] = base
+            self.paths[f"fan_{i}_scale"] = f"{base}/scale"
+            self.paths[f"fan_{i}_rotation"] = f"{base}/scale/rotation"
+            self.paths[f"fan_{i}_mesh"] = f"{base}/scale/rotation/triangle"
         self.reference_com_input = self.DeclareVectorInputPort("reference_com", 2)
         self.simulated_zmp_input = self.DeclareVectorInputPort("simulated_zmp", 2)
         self.desired_zmp_input = self.DeclareVectorInputPort("desired_zmp", 2)
         self.support_input = self.DeclareVectorInputPort("support", SUPPORT_SIZE)
         self.desired_com_input = self.DeclareVectorInputPort("desired_com", 3)
+        self.goal_pose_input = self.DeclareVectorInputPort("goal_pose", 3)
         self._create_objects()
         self.DeclarePeriodicPublishEvent(publish_period_s, 0.0, self._publish)
         self.DeclareForcedPublishEvent(self._publish)
@@ -179,13 +279,27 @@ class WalkMarkers(LeafSystem):
         sole_box = Box(toe + heel, 2.0 * side, SUPPORT_THICKNESS_M)
         for name in ("left_sole", "right_sole"):
             m.SetObject(P[name], sole_box, MAGENTA)
-        m.SetObject(P["bridge_square"], Box(1.0, 1.0, SUPPORT_THICKNESS_M), MAGENTA)
-        m.SetTransform(P["bridge_square"], RigidTransform([0.5, 0.5, 0.0]))
+        # The fan's unit right triangle, as thin as the sole boxes, its top face at z = 0 of its frame.
+        vertices, faces = flat_prism(UNIT_TRIANGLE, SUPPORT_THICKNESS_M)
+        for i in range(MAX_FAN_TRIANGLES):
+            m.SetTriangleMesh(P[f"fan_{i}_mesh"], vertices, faces, MAGENTA)
+            m.SetProperty(P[f"fan_{i}"], "visible", False)
         outline = np.array([[toe, side], [toe, -side], [-heel, -side], [-heel, side], [toe, side]])
         vertices = np.vstack([outline.T, np.zeros(5)])
         for name in ("left_footprint", "right_footprint"):
             m.SetLine(P[name], vertices, 2.0, FOOTPRINT)
-        for name in ("left_sole", "right_sole", "bridge", "desired_com"):
+        # The goal: a disc at the goal point, a shaft and a head along +x of its frame (the goal's yaw).
+        g = P["goal"]
+        shaft_m, shaft_w = GOAL_SHAFT_M
+        head_m, head_w = GOAL_HEAD_M
+        m.SetObject(f"{g}/disc", Cylinder(GOAL_DISC_RADIUS_M, GOAL_THICKNESS_M), GREEN)
+        m.SetObject(f"{g}/shaft", Box(shaft_m, shaft_w, GOAL_THICKNESS_M), GREEN)
+        m.SetTransform(f"{g}/shaft", RigidTransform([0.5 * shaft_m, 0.0, 0.0]))
+        head = np.array([[shaft_m, -0.5 * head_w], [shaft_m + head_m, 0.0], [shaft_m, 0.5 * head_w]])
+        vertices, faces = flat_prism(head, GOAL_THICKNESS_M)
+        m.SetTriangleMesh(f"{g}/head", vertices, faces, GREEN)
+        m.SetTransform(f"{g}/head", RigidTransform([0.0, 0.0, 0.5 * GOAL_THICKNESS_M]))
+        for name in ("left_sole", "right_sole", "bridge", "desired_com", "goal"):
             m.SetProperty(P[name], "visible", False)
 
     def _publish(self, context):
@@ -194,7 +308,8 @@ class WalkMarkers(LeafSystem):
         ref = self.reference_com_input.Eval(context)
         zs = self.simulated_zmp_input.Eval(context)
         zd = self.desired_zmp_input.Eval(context)
-        sup = Support(*self.support_input.Eval(context).tolist())
+        support = self.support_input.Eval(context).tolist()
+        sup = Support(*support)
         m.SetTransform(P["reference_com"], RigidTransform([ref[0], ref[1], self._com_z]), time_in_recording=t)
         m.SetTransform(P["simulated_zmp"], RigidTransform([zs[0], zs[1], 0.0]), time_in_recording=t)
         m.SetTransform(P["desired_zmp"], RigidTransform([zd[0], zd[1], 0.0]), time_in_recording=t)
@@ -203,24 +318,31 @@ class WalkMarkers(LeafSystem):
             com = self.desired_com_input.Eval(context)
             m.SetTransform(P["desired_com"], RigidTransform(np.asarray(com, dtype=float)), time_in_recording=t)
         m.SetProperty(P["desired_com"], "visible", bool(has_com), time_in_recording=t)
+        has_goal = self.goal_pose_input.HasValue(context)
+        if has_goal:
+            m.SetTransform(P["goal"], goal_transform(self.goal_pose_input.Eval(context)), time_in_recording=t)
+        m.SetProperty(P["goal"], "visible", bool(has_goal), time_in_recording=t)
 
-        toe, heel, side = self._sole
-        left, right = sup.foot_xy(0), sup.foot_xy(1)
         left_down, right_down = sup.grounded()
-        # A sole box's centre is (toe - heel) / 2 ahead of its foot point.
-        dx = 0.5 * (toe - heel)
-        z = SUPPORT_Z_M - 0.5 * SUPPORT_THICKNESS_M
-        for name, xy, down in (("left", left, left_down), ("right", right, right_down)):
-            m.SetTransform(P[f"{name}_sole"], RigidTransform([xy[0] + dx, xy[1], z]), time_in_recording=t)
+        for foot, name, down in ((0, "left", left_down), (1, "right", right_down)):
+            pose = sup.foot_pose(foot)
+            m.SetTransform(P[f"{name}_sole"], sole_box_transform(pose, self._sole), time_in_recording=t)
             m.SetProperty(P[f"{name}_sole"], "visible", down, time_in_recording=t)
-            m.SetTransform(P[f"{name}_footprint"], RigidTransform([xy[0], xy[1], FOOTPRINT_Z_M]),
-                           time_in_recording=t)
-        X_outer, scale, X_inner = parallelogram_transforms(*bridge_parallelogram(left, right, toe, heel, side))
-        X_outer = RigidTransform(X_outer.rotation(), X_outer.translation() + [0.0, 0.0, z])
-        m.SetTransform(P["bridge"], X_outer, time_in_recording=t)
-        m.SetProperty(P["bridge_scale"], "scale", scale, time_in_recording=t)
-        m.SetTransform(P["bridge_rotation"], X_inner, time_in_recording=t)
-        m.SetProperty(P["bridge"], "visible", left_down and right_down, time_in_recording=t)
+            m.SetTransform(P[f"{name}_footprint"], footprint_transform(pose), time_in_recording=t)
+        double = left_down and right_down
+        triangles = fan_triangles(support_region(support, *self._sole)) if double else ()
+        if len(triangles) > MAX_FAN_TRIANGLES:  # two rectangles' hull: at most 8 vertices
+            raise ValueError(f"support region: {len(triangles) + 2} vertices, more than {MAX_FAN_TRIANGLES + 2}")
+        lift = RigidTransform([0.0, 0.0, SUPPORT_Z_M])
+        for i in range(MAX_FAN_TRIANGLES):
+            shown = i < len(triangles)
+            if shown:
+                X_outer, scale, X_inner = triangle_transforms(*triangles[i])
+                m.SetTransform(P[f"fan_{i}"], lift.multiply(X_outer), time_in_recording=t)
+                m.SetProperty(P[f"fan_{i}_scale"], "scale", scale, time_in_recording=t)
+                m.SetTransform(P[f"fan_{i}_rotation"], X_inner, time_in_recording=t)
+            m.SetProperty(P[f"fan_{i}"], "visible", shown, time_in_recording=t)
+        m.SetProperty(P["bridge"], "visible", double, time_in_recording=t)
         return EventStatus.Succeeded()
 
     def delete(self) -> None:

@@ -2,17 +2,23 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
-from pydrake.math import RigidTransform, RollPitchYaw
+from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
 from simreg_drake.errors import ConfigError
-from simreg_drake.core.gait import support_region
-from simreg_drake.core.polygon import point_in_polygon, sole_polygon
+from simreg_drake.core.gait import SUPPORT_SIZE, Support, support_region
+from simreg_drake.core.heading import rotated_sole_polygon
+from simreg_drake.core.polygon import convex_hull, point_in_polygon
 from simreg_drake.models.mighty_replay import mighty_walk_config
-from simreg_drake.viz.markers import PushArrow, WalkMarkers, bridge_parallelogram, parallelogram_transforms
+from simreg_drake.viz.markers import (MAX_FAN_TRIANGLES, SUPPORT_Z_M, UNIT_TRIANGLE, PushArrow, WalkMarkers,
+                                      affine_matrix, fan_triangles, flat_prism, footprint_transform,
+                                      goal_transform, parallelogram_transforms, sole_box_transform,
+                                      triangle_transforms)
 from simreg_drake.viz.recording import make_meshcat
 from tests.helpers.meshcat import animation_clips, scene, static_html_commands
 from tests.helpers.systems import ports
@@ -32,20 +38,27 @@ def make_markers(meshcat, prefix):
 
 
 def fix(markers, ctx, ref=(0.1, 0.04), zs=(0.02, 0.03), zd=(0.015, 0.025),
-        support=(0.0, 0.042, 0.12, -0.042, 1.0, 1.0), com=None):
+        support=(0.0, 0.042, 0.12, -0.042, 1.0, 1.0), com=None, goal=None):
+    """Fixes the markers' inputs; ``support`` a :class:`Support` (6 values: the yaws 0, or 8)."""
     markers.GetInputPort("reference_com").FixValue(ctx, np.array(ref, dtype=float))
     markers.GetInputPort("simulated_zmp").FixValue(ctx, np.array(zs, dtype=float))
     markers.GetInputPort("desired_zmp").FixValue(ctx, np.array(zd, dtype=float))
-    markers.GetInputPort("support").FixValue(ctx, np.array(support, dtype=float))
+    markers.GetInputPort("support").FixValue(ctx, np.array(Support(*support), dtype=float))
     if com is not None:
         markers.GetInputPort("desired_com").FixValue(ctx, np.array(com, dtype=float))
+    if goal is not None:
+        markers.GetInputPort("goal_pose").FixValue(ctx, np.array(goal, dtype=float))
 
 
 def test_ports(meshcat):
-    """WalkMarkers reads reference_com, simulated_zmp, desired_zmp (2), support (6), desired_com (3); no output."""
+    """WalkMarkers reads reference_com, simulated_zmp, desired_zmp (2), support (SUPPORT_SIZE), desired_com
+    and goal_pose (3); no output; the port handles are members."""
     markers, _ = make_markers(meshcat, "/test/ports")
-    assert ports(markers) == ([("reference_com", 2), ("simulated_zmp", 2), ("desired_zmp", 2), ("support", 6),
-                               ("desired_com", 3)], [])
+    assert SUPPORT_SIZE == 8
+    assert ports(markers) == ([("reference_com", 2), ("simulated_zmp", 2), ("desired_zmp", 2),
+                               ("support", SUPPORT_SIZE), ("desired_com", 3), ("goal_pose", 3)], [])
+    assert markers.goal_pose_input.get_name() == "goal_pose"
+    assert markers.support_input.get_name() == "support"
     assert markers.prefix == "/test/ports"
 
 
@@ -79,19 +92,23 @@ def test_publish_moves_the_markers(meshcat):
     assert np.allclose(X[P["desired_com"]][0:3, 3], [0.01, 0.02, 0.27])
     assert np.allclose(X[P["left_footprint"]][0:2, 3], [0.0, 0.042])
     assert np.allclose(X[P["right_footprint"]][0:2, 3], [0.12, -0.042])
-    # Double support: both soles and the bridge are shown.
-    for name in ("left_sole", "right_sole", "bridge", "desired_com"):
+    # Double support: both soles and the fan (a 6-vertex hull: 4 triangles) are shown.
+    for name in ("left_sole", "right_sole", "bridge", "fan_0", "fan_3", "desired_com"):
         assert props[(P[name], "visible")] is True, name
+    assert props[(P["fan_4"], "visible")] is False
 
-    # Single support on the right foot: the left sole and the bridge go away.
+    # Single support on the right foot: the left sole and the fan go away.
     fix(markers, ctx, support=(0.0, 0.042, 0.12, -0.042, 0.0, 1.0))
     markers.ForcedPublish(ctx)
     X, props = scene(meshcat)
     assert props[(P["left_sole"], "visible")] is False
     assert props[(P["bridge"], "visible")] is False
+    for i in range(MAX_FAN_TRIANGLES):
+        assert props[(P[f"fan_{i}"], "visible")] is False
     assert props[(P["right_sole"], "visible")] is True
     dx = 0.5 * (CFG.sole_toe_m - CFG.sole_heel_m)
     assert np.allclose(X[P["right_sole"]][0:2, 3], [0.12 + dx, -0.042])
+    np.testing.assert_array_equal(X[P["right_sole"]][0:3, 0:3], np.eye(3))  # yaw 0: not turned at all
     assert props[(P["desired_com"], "visible")] is True
 
 
@@ -128,29 +145,193 @@ def test_periodic_publish_goes_into_the_recording():
     assert last["time"] >= 12  # frames at 64 fps: 0.2 s
     visible = clips[markers.paths["right_sole"]][".visible"]
     assert visible[0]["value"] is True and visible[-1]["value"] is False
-    assert ".scale" in clips[markers.paths["bridge_scale"]]
+    assert ".scale" in clips[markers.paths["fan_0_scale"]]
+    assert markers.paths["fan_0"].startswith(markers.paths["bridge"] + "/")
+    assert ".visible" in clips[markers.paths["bridge"]]
+    fan_visible = clips[markers.paths["fan_0"]][".visible"]
+    assert fan_visible[0]["value"] is True and fan_visible[-1]["value"] is False
+    # No goal connected: the goal is only ever hidden, never moved.
+    goal = clips[markers.paths["goal"]]
+    assert {k["value"] for k in goal[".visible"]} == {False}
+    assert ".position" not in goal
 
 
-@pytest.mark.parametrize("right", [(0.12, -0.042), (-0.12, -0.042), (0.0, -0.042), (0.2, -0.1), (0.05, 0.15)])
-def test_bridge_makes_the_exact_hull(right):
-    """Both soles plus the bridge parallelogram cover exactly the soles' convex hull (4000 random points)."""
-    left = np.array([0.0, 0.042])
-    right = np.array(right)
-    origin, sides = bridge_parallelogram(left, right, *SOLE)
-    hull = support_region(np.array([*left, *right, 1.0, 1.0]), *SOLE)
-    rects = [sole_polygon(left, *SOLE), sole_polygon(right, *SOLE)]
-    inv = np.linalg.pinv(sides)
-    rng = np.random.default_rng(0)
+TURNED_SUPPORTS = [
+    (0.0, 0.042, 0.12, -0.042, 1.0, 1.0, 0.0, 0.0),  # the paper's straight walk: a 6-vertex hull
+    (0.0, 0.042, 0.12, -0.042, 1.0, 1.0, 0.4, -0.2),
+    (0.0, 0.042, 0.05, -0.06, 1.0, 1.0, 0.0, 0.7),
+    (0.1, 0.1, 0.0, 0.0, 1.0, 1.0, 1.2, -1.0),
+    (0.0, 0.042, -0.1, -0.042, 1.0, 1.0, 3.0, -3.0),
+    (0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 0.0, 0.5),  # one sole turned over the other: an octagon
+]
+
+
+def polygon_area(P) -> float:
+    """Signed area (m^2) of a polygon (positive counter-clockwise), the shoelace formula."""
+    P = np.asarray(P, dtype=float)
+    x, y = P[:, 0], P[:, 1]
+    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+
+
+def mapped_unit_triangle(M) -> np.ndarray:
+    """The unit triangle's vertices (3, 3) under a 4 x 4 affine matrix."""
+    return np.array([(M @ np.array([u, v, 0.0, 1.0]))[0:3] for u, v in UNIT_TRIANGLE])
+
+
+@pytest.mark.parametrize("support", TURNED_SUPPORTS)
+def test_fan_covers_the_hull(support):
+    """The fan's triangles (at most 6) are counter-clockwise, their areas add up to the hull's, and a point is
+    in the hull exactly when it is in one of them (2000 random points)."""
+    hull = support_region(support, *SOLE)
+    triangles = fan_triangles(hull)
+    assert len(triangles) == len(hull) - 2 <= MAX_FAN_TRIANGLES
+    areas = [polygon_area(t) for t in triangles]
+    assert min(areas) > 0.0
+    assert sum(areas) == pytest.approx(polygon_area(hull), rel=1e-12)
+    rng = np.random.default_rng(1)
     lo, hi = hull.min(axis=0) - 0.01, hull.max(axis=0) + 0.01
-    points = rng.uniform(lo, hi, size=(4000, 2))
-    mismatches = 0
-    for p in points:
-        ab = inv @ (p - origin)
-        in_bridge = bool(np.all(ab >= -1e-9) and np.all(ab <= 1 + 1e-9)) and np.allclose(sides @ ab, p - origin)
-        in_union = in_bridge or any(point_in_polygon(r, p) for r in rects)
-        if in_union != point_in_polygon(hull, p):
-            mismatches += 1
-    assert mismatches == 0
+    for p in rng.uniform(lo, hi, size=(2000, 2)):
+        in_fan = any(point_in_polygon(t, p, tol=1e-12) for t in triangles)
+        assert in_fan == point_in_polygon(hull, p, tol=1e-12)
+
+
+def test_fan_of_an_octagon_and_of_nothing():
+    """Two soles crossed (the same foot point, 0.5 rad apart) make an 8-vertex hull: all 6 triangles; fewer
+    than 3 points, none."""
+    hull = support_region(TURNED_SUPPORTS[-1], *SOLE)
+    assert len(hull) == 8 and len(fan_triangles(hull)) == MAX_FAN_TRIANGLES
+    assert fan_triangles(np.zeros((2, 2))).shape == (0, 3, 2)
+    square = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
+    np.testing.assert_array_equal(fan_triangles(square), [square[[0, 1, 2]], square[[0, 2, 3]]])
+
+
+@pytest.mark.parametrize("a, b, c", [
+    ((0.3, -0.1), (0.35, -0.17), (0.42, -0.016)),  # counter-clockwise
+    ((0.3, -0.1), (0.42, -0.016), (0.35, -0.17)),  # clockwise: a reflection of the unit triangle
+    ((0.0, 0.0), (0.1, 0.0), (0.0, 0.072)),  # the unit triangle scaled
+    ((0.0, 0.0), (0.2, 0.001), (0.1, 0.0006)),  # a sliver
+    ((-1.0, 2.0), (-1.5, 1.0), (-0.2, 2.5)),
+])
+def test_triangle_transforms_map_the_unit_triangle(a, b, c):
+    """outer * scale * inner maps the unit triangle's vertices onto a, b, c (counter-clockwise: in that order;
+    clockwise: a, c, b), on the ground, with rotations about z and a positive scale (no reflection)."""
+    X_outer, scale, X_inner = triangle_transforms(a, b, c)
+    assert scale[0] > 0.0 and scale[1] > 0.0 and scale[2] == 1.0
+    for X in (X_outer, X_inner):
+        R = X.rotation().matrix()
+        assert np.allclose(R[:, 2], [0.0, 0.0, 1.0]) and np.linalg.det(R) == pytest.approx(1.0)
+        assert X.translation()[2] == 0.0
+    M = affine_matrix(X_outer, scale, X_inner)
+    assert np.linalg.det(M[0:2, 0:2]) > 0.0
+    mapped = mapped_unit_triangle(M)
+    np.testing.assert_allclose(mapped[:, 2], 0.0, atol=1e-15)
+    ccw = polygon_area(np.array([a, b, c])) > 0.0
+    expected = np.array([a, b, c] if ccw else [a, c, b])
+    np.testing.assert_allclose(mapped[:, 0:2], expected, atol=1e-12)
+
+
+def test_flat_prism_is_a_closed_outward_solid():
+    """The fan's unit triangle mesh: top at z = 0, bottom at -t, every face facing out (divergence volume)."""
+    t = 0.001
+    vertices, faces = flat_prism(UNIT_TRIANGLE, t)
+    assert vertices.shape == (3, 6) and faces.shape == (3, 8) and faces.dtype == np.int32
+    assert set(vertices[2]) == {0.0, -t}
+    V = vertices.T
+    volume = sum(np.dot(V[i], np.cross(V[j], V[k])) for i, j, k in faces.T) / 6.0
+    assert volume == pytest.approx(0.5 * t)
+
+
+def test_published_fan_is_the_hull(meshcat):
+    """Published in double support, the shown triangles (their three nested frames read back from the scene)
+    are the hull's fan at the support's height; the rest are hidden.  One markers system published in turn:
+    the octagon's 6 triangles, then 4 (turned), then 4 (straight), then single support, so triangles in use
+    before are switched off."""
+    markers, ctx = make_markers(meshcat, "/test/fan")
+    P = markers.paths
+    single = (*TURNED_SUPPORTS[1][0:4], 0.0, 1.0, *TURNED_SUPPORTS[1][6:8])
+    for support in (TURNED_SUPPORTS[-1], TURNED_SUPPORTS[1], TURNED_SUPPORTS[0], single):
+        fix(markers, ctx, support=support)
+        markers.ForcedPublish(ctx)
+        X, props = scene(meshcat)
+        double = Support(*support).grounded() == (True, True)
+        hull = support_region(support, *SOLE)
+        n = len(hull) - 2 if double else 0
+        area = 0.0
+        for i in range(MAX_FAN_TRIANGLES):
+            assert props[(P[f"fan_{i}"], "visible")] is (i < n), (support, i)
+            if i >= n:
+                continue
+            scale = props[(P[f"fan_{i}_scale"], "scale")]
+            M = X[P[f"fan_{i}"]] @ np.diag([*scale, 1.0]) @ X[P[f"fan_{i}_rotation"]]
+            mapped = mapped_unit_triangle(M)
+            np.testing.assert_allclose(mapped[:, 2], SUPPORT_Z_M, atol=1e-15)
+            np.testing.assert_allclose(mapped[:, 0:2], fan_triangles(hull)[i], atol=1e-12)
+            area += polygon_area(mapped[:, 0:2])
+        if double:
+            assert area == pytest.approx(polygon_area(hull), rel=1e-12)
+
+
+def test_straight_walk_region_is_the_papers_hull():
+    """At yaw 0 the soles plus the fan cover the paper's region (the two axis-aligned rectangles' hull)."""
+    support = TURNED_SUPPORTS[0]
+    hull = support_region(support, *SOLE)
+    s = Support(*support)
+    paper = convex_hull(np.vstack([rotated_sole_polygon((s.left_x, s.left_y, 0.0), SOLE),
+                                   rotated_sole_polygon((s.right_x, s.right_y, 0.0), SOLE)]))
+    np.testing.assert_array_equal(hull, paper)
+    covered = np.vstack(fan_triangles(hull))
+    assert {tuple(p) for p in covered} == {tuple(p) for p in paper}
+
+
+def test_turned_soles_and_footprints(meshcat):
+    """The sole boxes and the footprints are turned by the support's yaws: the box's corners are the turned
+    sole's, the footprint's frame is at the foot point with the yaw."""
+    markers, ctx = make_markers(meshcat, "/test/turned")
+    support = Support(0.02, 0.05, 0.13, -0.03, 1.0, 1.0, 0.35, -0.6)
+    fix(markers, ctx, support=support)
+    markers.ForcedPublish(ctx)
+    X, props = scene(meshcat)
+    P = markers.paths
+    toe, heel, side = SOLE
+    box_corners = [(0.5 * (toe + heel) * a, side * b) for a, b in ((1, -1), (1, 1), (-1, 1), (-1, -1))]
+    for foot, name in ((0, "left"), (1, "right")):
+        pose = support.foot_pose(foot)
+        R = RotationMatrix.MakeZRotation(pose.yaw).matrix()
+        np.testing.assert_allclose(X[P[f"{name}_sole"]][0:3, 0:3], R, atol=1e-15)
+        np.testing.assert_allclose(X[P[f"{name}_footprint"]][0:3, 0:3], R, atol=1e-15)
+        np.testing.assert_allclose(X[P[f"{name}_footprint"]][0:2, 3], [pose.x, pose.y])
+        corners = [(X[P[f"{name}_sole"]] @ np.array([u, v, 0.0, 1.0]))[0:2] for u, v in box_corners]
+        np.testing.assert_allclose(corners, rotated_sole_polygon(pose, SOLE), atol=1e-12)
+        assert props[(P[f"{name}_sole"], "visible")] is True
+
+
+def test_pose_helpers_at_yaw_zero_are_the_straight_walks():
+    """At yaw 0 the sole box is translated (toe - heel) / 2 ahead of the foot point, exactly, and not turned."""
+    toe, heel, _ = SOLE
+    X = sole_box_transform((0.12, -0.042, 0.0), SOLE)
+    np.testing.assert_array_equal(X.rotation().matrix(), np.eye(3))
+    assert tuple(X.translation()[0:2]) == (0.12 + 0.5 * (toe - heel), -0.042)
+    np.testing.assert_array_equal(footprint_transform((0.1, 0.2, 0.0)).rotation().matrix(), np.eye(3))
+
+
+def test_goal_marker(meshcat):
+    """Unconnected, the goal adds nothing (hidden, never moved); connected, a shown arrow at the goal along
+    its yaw."""
+    markers, ctx = make_markers(meshcat, "/test/goal")
+    fix(markers, ctx)
+    markers.ForcedPublish(ctx)
+    X, props = scene(meshcat)
+    P = markers.paths
+    assert props[(P["goal"], "visible")] is False
+    assert P["goal"] not in X
+    fix(markers, ctx, goal=(0.8, -0.3, math.radians(120.0)))
+    markers.ForcedPublish(ctx)
+    X, props = scene(meshcat)
+    assert props[(P["goal"], "visible")] is True
+    assert np.allclose(X[P["goal"]][0:2, 3], [0.8, -0.3])
+    np.testing.assert_allclose(X[P["goal"]][0:3, 0], [math.cos(math.radians(120.0)),
+                                                       math.sin(math.radians(120.0)), 0.0], atol=1e-15)
+    np.testing.assert_allclose(X[P["goal"]], goal_transform((0.8, -0.3, math.radians(120.0))).GetAsMatrix4())
 
 
 def test_parallelogram_transforms_map_the_unit_square():
