@@ -8,13 +8,15 @@ message naming the option or field and its accepted range), 130 Ctrl-C.
 import os
 import sys
 
+from ..core.command import attach_option_values
 from ..errors import SimregError
 from .commands import COMMANDS, EXIT_INTERRUPTED
 from .parser import build_parser
 
 
 def main(argv=None) -> int:
-    args = build_parser().parse_args(argv)
+    # ``--goal -0.5,0``: joined into ``--goal=-0.5,0`` first, or argparse takes the value for an option.
+    args = build_parser().parse_args(attach_option_values(sys.argv[1:] if argv is None else argv))
     try:
         return COMMANDS[args.command](args)
     except SimregError as e:

@@ -8,6 +8,7 @@ import time
 from pathlib import Path
 
 from ..config import WalkConfig, dump_config, load_config
+from ..core.command import command_schedule
 from ..core.push import parse_push
 from ..errors import ConfigError, IkUnreachableWarning, SimregError
 from ..models.registry import CONTROLLERS, MODELS, model_spec
@@ -61,12 +62,41 @@ def config_from_args(args, spec, base: WalkConfig | None = None) -> WalkConfig:
         raise
 
 
+def takes_commands(spec) -> bool:
+    """Whether a model's runner takes ``walk_command=`` and ``interactive=`` (``spec.takes_commands``)."""
+    return bool(getattr(spec, "takes_commands", False))
+
+
+def walk_command_from_args(args, spec):
+    """The keywords walk-anywhere adds to ``spec.run``: ``walk_command`` (the ``--goal`` WalkCommand or the
+    ``--command`` schedule of TimedCommand s) and ``interactive``, each only when given (so the paper's walk
+    calls every runner as before); SimregError naming the option when the model takes no commands."""
+    if getattr(args, "goal", None) is not None and getattr(args, "commands", None):
+        raise SimregError("--goal: not with --command (a goal or a velocity schedule, not both)")
+    interactive = bool(getattr(args, "interactive", False))
+    if interactive and not args.meshcat:
+        raise SimregError("--interactive: needs --meshcat (the controls are Meshcat's)")
+    extra = {}
+    if getattr(args, "goal", None) is not None:
+        option, extra["walk_command"] = "--goal", args.goal
+    elif getattr(args, "commands", None):
+        option, extra["walk_command"] = "--command", command_schedule(args.commands)
+    if interactive:
+        option, extra["interactive"] = ("--interactive" if not extra else option), True
+    if extra and not takes_commands(spec):
+        takers = [n for n, s in MODELS.items() if takes_commands(s)]
+        raise SimregError(f"{option}: not with --model {spec.name} (it takes no walk commands); "
+                          + (f"use --model {' or '.join(takers)}" if takers else "no model takes walk commands yet"))
+    return extra
+
+
 def cmd_walk(args) -> int:
     spec = model_spec(args.model)
     duration = spec.default_duration_s if args.duration is None else args.duration
     _check_duration(duration)
     if args.meshcat and not spec.draws:
         raise SimregError(f"--meshcat: only with --model {' or '.join(n for n, s in MODELS.items() if s.draws)}")
+    commanded = walk_command_from_args(args, spec)
     pushes = tuple(parse_push(text) for text in args.push)
     if pushes and not spec.takes_pushes:
         raise SimregError(f"--push: not with --model {spec.name} (a kinematic replay); push --model "
@@ -85,7 +115,8 @@ def cmd_walk(args) -> int:
     with warnings.catch_warnings(record=True) as caught, Progress(duration, "simulating", "s") as progress:
         warnings.simplefilter("always", IkUnreachableWarning)
         result = spec.run(cfg, duration, meshcat=meshcat, progress=progress,
-                          realtime_rate=1.0 if args.meshcat else None, pushes=pushes, controller=args.controller)
+                          realtime_rate=1.0 if args.meshcat else None, pushes=pushes, controller=args.controller,
+                          **commanded)
     for w in caught:
         if issubclass(w.category, IkUnreachableWarning):
             print(f"simreg-drake: warning: {w.message}", file=sys.stderr)

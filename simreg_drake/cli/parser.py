@@ -11,6 +11,8 @@ import re
 import sys
 
 from ..config import READINGS, did_you_mean
+from ..core.command import parse_command, parse_goal
+from ..errors import ConfigError
 from ..experiments.push_sweep import PHASES
 from ..models.registry import CONTROLLERS, MODELS, SWEEP_MODELS
 
@@ -77,6 +79,21 @@ def _int(name):
     return parse
 
 
+def _option_value(option: str, parse):
+    """``parse`` as an argparse type: its ConfigError (``OPTION FIELD: ...``) becomes argparse's error
+    (``argument OPTION: FIELD: ...``), which exits 2 naming the option and the field."""
+    def convert(text):
+        try:
+            return parse(text)
+        except ConfigError as e:
+            message = str(e)
+            if message.startswith(option):
+                message = message[len(option):].lstrip(" :") or message
+            raise argparse.ArgumentTypeError(message) from None
+    convert.__name__ = parse.__name__
+    return convert
+
+
 def _model_help() -> str:
     return "; ".join(f"{name}: {spec.summary}" for name, spec in MODELS.items())
 
@@ -108,7 +125,7 @@ def build_parser() -> Parser:
                         "models/mighty.urdf (mighty, mighty-dynamic)")
     w.add_argument("--out", default="out", metavar="DIR", help="output folder (default out)")
     w.add_argument("--no-figures", action="store_true",
-                   help="skip the pictures: fig10.png, fig11.png and recording.html")
+                   help="skip the pictures: fig10.png, fig11.png, path.png and recording.html")
     w.add_argument("--push", action="append", default=[], metavar="T,FX,FY,DURATION",
                    help="push the COM with a horizontal force FX, FY (N, world) from T for DURATION (s); "
                         f"repeatable ({pushers})")
@@ -116,6 +133,17 @@ def build_parser() -> Parser:
                    help="simreg: the simulated regulator (default); zmp-preview: the time-slaved baseline "
                         "(Drake's ZmpPlanner on the undisturbed simreg walk's footsteps; "
                         + ", ".join(n for n, s in MODELS.items() if "zmp-preview" in s.controllers) + ")")
+    where = w.add_mutually_exclusive_group()
+    where.add_argument("--goal", type=_option_value("--goal", parse_goal), default=None, metavar="X,Y[,YAW_DEG]",
+                       help="walk to the goal pose X, Y (m, world) facing YAW_DEG (deg, default 0) and stop there "
+                            "(docs/walk_anywhere.md); not with --command")
+    where.add_argument("--command", type=_option_value("--command", parse_command), action="append", default=None,
+                       dest="commands", metavar="T,VX,VY,WZ",
+                       help="from T (s) walk at VX forward, VY leftward (m/s, the robot's heading frame) turning at "
+                            "WZ (deg/s); repeatable, a schedule in time (0,0,0: stop); not with --goal")
+    w.add_argument("--interactive", action="store_true",
+                   help="drive the walk live from Meshcat's controls (sliders, buttons, keys, a gamepad) until "
+                        "Ctrl-C or --duration; needs --meshcat")
     c = sub.add_parser("config", help="print a model's default configuration as YAML")
     c.add_argument("--model", choices=tuple(MODELS), default="pendulum", help="the model (default pendulum)")
     d = sub.add_parser("diagrams", help="regenerate the Diagram pictures (DOT + SVG)")

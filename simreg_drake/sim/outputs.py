@@ -13,9 +13,10 @@ from pathlib import Path
 
 from .results import WalkResult
 
-EVENT_COLUMNS = ("t", "event", "foot", "x", "y", "fx", "fy", "duration")
-"""``events.csv``: ``liftoff`` / ``touchdown`` rows give the foot and its position (m), fx/fy/duration
-empty; ``push`` rows the COM position at the push's start (m), its force (N) and duration (s), foot empty."""
+EVENT_COLUMNS = ("t", "event", "foot", "x", "y", "fx", "fy", "duration", "yaw")
+"""``events.csv``: ``liftoff`` / ``touchdown`` rows give the foot, its position (m) and its sole's yaw (rad,
+from the gait state: 0 in the paper's straight walk), fx/fy/duration empty; ``push`` rows the COM position
+at the push's start (m), its force (N) and duration (s), foot and yaw empty."""
 
 TRAJECTORY_COLUMNS = (
     "t", "ref_x", "ref_y", "com_x", "com_y", "comdot_x", "comdot_y", "zmp_sim_x", "zmp_sim_y",
@@ -23,6 +24,12 @@ TRAJECTORY_COLUMNS = (
     "left_x", "left_y", "left_z", "right_x", "right_y", "right_z", "support", "theta")
 """``trajectory.csv``'s standard columns, one row per control tick (s, m, m/s; ``support`` =
 ``double`` / ``left`` / ``right``; ``theta`` the swing progress of eq. 10)."""
+
+WALK_ANYWHERE_COLUMNS = ("ref_yaw", "left_yaw", "right_yaw", "cmd_vx", "cmd_vy", "cmd_wz")
+"""``trajectory.csv``'s last columns (walk-anywhere, :meth:`~simreg_drake.sim.results.WalkResult.walk_anywhere_values`):
+the pivot foot's yaw (the frame of eq. 11), the left and right sole yaws (rad), the commanded vx, vy (m/s,
+heading frame) and wz (rad/s); zeros in the paper's straight walk.  They come after the model's own columns
+so that every earlier column keeps its position."""
 
 
 def file_mode() -> int:
@@ -62,25 +69,34 @@ def write_events_csv(result: WalkResult, path: Path) -> None:
         w = csv.writer(f)
         w.writerow(EVENT_COLUMNS)
         for e in result.events:
-            push = [f"{e[k]:.6f}" for k in ("fx", "fy", "duration")] if e["event"] == "push" else ["", "", ""]
-            w.writerow([f"{e['t']:.4f}", e["event"], e["foot"], f"{e['x']:.6f}", f"{e['y']:.6f}", *push])
+            is_push = e["event"] == "push"
+            push = [f"{e[k]:.6f}" for k in ("fx", "fy", "duration")] if is_push else ["", "", ""]
+            yaw = "" if is_push else f"{e.get('yaw', 0.0):.6f}"
+            w.writerow([f"{e['t']:.4f}", e["event"], e["foot"], f"{e['x']:.6f}", f"{e['y']:.6f}", *push, yaw])
     atomic_write(path, write)
 
 
 def trajectory_rows(result: WalkResult):
-    """The rows of ``trajectory.csv`` (:data:`TRAJECTORY_COLUMNS`, then the model's own columns)."""
+    """The rows of ``trajectory.csv``: :data:`TRAJECTORY_COLUMNS`, the model's own columns, then
+    :data:`WALK_ANYWHERE_COLUMNS`."""
     labels = result.support_labels()
     theta = result.swing_progress()
+    anywhere = result.walk_anywhere_values()
     for i in range(len(result.t)):
         yield [result.t[i], *result.reference_com[i], *result.com_state[i],
                *result.simulated_zmp[i], *result.desired_zmp[i], *result.foot_targets[i],
-               *result.foot_positions[i], labels[i], theta[i], *result.extra_trajectory_values(i)]
+               *result.foot_positions[i], labels[i], theta[i], *result.extra_trajectory_values(i), *anywhere[i]]
+
+
+def trajectory_columns(result: WalkResult) -> tuple:
+    """The header of ``trajectory.csv`` for ``result`` (the order of :func:`trajectory_rows`)."""
+    return TRAJECTORY_COLUMNS + tuple(result.extra_trajectory_columns()) + WALK_ANYWHERE_COLUMNS
 
 
 def write_trajectory_csv(result: WalkResult, path: Path) -> None:
     def write(f):
         w = csv.writer(f)
-        w.writerow(TRAJECTORY_COLUMNS + tuple(result.extra_trajectory_columns()))
+        w.writerow(trajectory_columns(result))
         for row in trajectory_rows(result):
             w.writerow([r if isinstance(r, str) else f"{r:.6f}" for r in row])
     atomic_write(path, write)

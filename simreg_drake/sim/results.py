@@ -13,7 +13,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..config import WalkConfig
-from ..core.gait import GaitState, support_region
+from ..core.command import WalkCommand
+from ..core.gait import LEFT, RIGHT, GaitState, support_region
+from ..core.heading import Pose2, angle_difference, feet_heading
 from ..core.polygon import polygon_edges, project_edges
 from ..core.swing import swing_progress
 
@@ -26,8 +28,14 @@ class WalkResult:
     ydot), ``simulated_zmp``, ``desired_zmp`` (x, y), ``foot_targets``
     (left x, y, right x, y: unfiltered, eq. 6-8), ``foot_positions`` (left
     x, y, z, right x, y, z: filtered, with the eq. 9 height), ``gait_state``
-    (the 13 fields of :class:`~simreg_drake.core.gait.GaitState`),
-    ``support`` (the 6 of :class:`~simreg_drake.core.gait.Support`), m and m/s.
+    (the fields of :class:`~simreg_drake.core.gait.GaitState`),
+    ``support`` (the fields of :class:`~simreg_drake.core.gait.Support`), m and m/s.
+
+    Walk-anywhere (docs/walk_anywhere.md): ``walk_command`` (n, 8), the
+    logged ``walk_command`` port (:class:`~simreg_drake.core.command.WalkCommand`),
+    and ``foot_yaws`` (n, 2), the left and right sole yaws commanded to the
+    feet (rad), are None when the run had no command (the paper's walk);
+    ``goal`` is the commanded goal pose (x, y, yaw: m, m, rad) or None.
     """
 
     config: WalkConfig
@@ -54,11 +62,27 @@ class WalkResult:
     """Why the run counts as fallen (empty when it did not fall)."""
     fall_time_s: float = math.nan
     """When it fell (s), NaN when it did not."""
+    walk_command: np.ndarray | None = None
+    """Walk-anywhere: the logged ``walk_command`` (n, 8) when a command drove the walk, else None."""
+    foot_yaws: np.ndarray | None = None
+    """Walk-anywhere: the logged ``foot_yaws`` (n, 2; left, right sole yaw commanded to the feet, rad), else None."""
+    goal: object = None
+    """Walk-anywhere: the goal pose of ``--goal`` (a :class:`~simreg_drake.core.heading.Pose2` or (x, y, yaw):
+    m, m, rad; world), None without a goal."""
 
     @classmethod
     def extending(cls, base: "WalkResult", **extra) -> "WalkResult":
-        """A ``cls`` holding every field of ``base`` plus ``extra`` (a model's own results)."""
-        return cls(**{f.name: getattr(base, f.name) for f in dataclasses.fields(WalkResult)}, **extra)
+        """A ``cls`` holding every field of ``base`` plus ``extra`` (a model's own results; a field of
+        ``base`` named in ``extra`` takes the value given there)."""
+        return cls(**{**{f.name: getattr(base, f.name) for f in dataclasses.fields(WalkResult)}, **extra})
+
+    def add_walk_anywhere_logs(self, data: dict) -> None:
+        """Takes the ``walk_command`` and ``foot_yaws`` logs from ``data`` (log name -> (n, size) array) when
+        present (cut to the result's samples); the other logs are left alone."""
+        n = len(self.t)
+        for name in ("walk_command", "foot_yaws"):
+            if data.get(name) is not None:
+                setattr(self, name, np.asarray(data[name], dtype=float)[:n])
 
     def gait(self, i: int) -> GaitState:
         """The gait state of sample ``i``."""
@@ -76,6 +100,51 @@ class WalkResult:
                 k = g.kicking_foot
                 out[i] = swing_progress(self.foot_positions[i, 3 * k:3 * k + 2], g.kick0_xy, g.radius)
         return out
+
+    def _gait_column(self, name: str) -> np.ndarray:
+        """The gait-state log's field ``name`` at every sample (0 where the log predates the field)."""
+        j = GaitState._fields.index(name)
+        g = np.asarray(self.gait_state, dtype=float)
+        return g[:, j].copy() if g.ndim == 2 and g.shape[1] > j else np.zeros(len(self.t))
+
+    def walk_anywhere_values(self) -> np.ndarray:
+        """(n, 6) at every sample: ``ref_yaw`` (the pivot foot's yaw in the gait state: the frame eq. 11 is
+        evaluated in), ``left_yaw``, ``right_yaw`` (the ``foot_yaws`` log, else the gait state's standing
+        yaws), ``cmd_vx``, ``cmd_vy`` (m/s), ``cmd_wz`` (rad/s) of the ``walk_command`` log (0 without it);
+        rad.  All zero in the paper's straight walk."""
+        n = len(self.t)
+        left, right = self._gait_column("left_yaw"), self._gait_column("right_yaw")
+        pivot_right = np.rint(self._gait_column("pivot")) == RIGHT
+        out = np.zeros((n, 6))
+        out[:, 0] = np.where(pivot_right, right, left)
+        if self.foot_yaws is not None and len(self.foot_yaws) >= n:
+            out[:, 1:3] = np.asarray(self.foot_yaws, dtype=float)[:n, 0:2]
+        else:
+            out[:, 1], out[:, 2] = left, right
+        if self.walk_command is not None and len(self.walk_command) >= n:
+            fields = WalkCommand._fields
+            cmd = np.asarray(self.walk_command, dtype=float)[:n]
+            out[:, 3:6] = cmd[:, [fields.index("vx_mps"), fields.index("vy_mps"), fields.index("wz_radps")]]
+        return out
+
+    def goal_pose(self) -> Pose2 | None:
+        """:attr:`goal` as a :class:`~simreg_drake.core.heading.Pose2` (yaw 0 if it has none), None without."""
+        return _as_pose(self.goal)
+
+    def goal_summary(self) -> dict:
+        """``goal`` ([x, y, yaw_deg] or None), ``goal_position_error_m`` (the final COM (x, y) to the goal's,
+        m) and ``goal_yaw_error_deg`` (|the final feet heading - the goal yaw|, wrapped, deg; None without a
+        goal)."""
+        goal = self.goal_pose()
+        if goal is None or len(self.t) == 0:
+            return {"goal": None if goal is None else [goal.x, goal.y, math.degrees(goal.yaw)],
+                    "goal_position_error_m": None, "goal_yaw_error_deg": None}
+        last = self.gait(-1)
+        heading = feet_heading(last.foot_pose(LEFT), last.foot_pose(RIGHT))
+        x, y = (float(v) for v in self.com_state[-1, 0:2])
+        return {"goal": [goal.x, goal.y, math.degrees(goal.yaw)],
+                "goal_position_error_m": float(math.hypot(x - goal.x, y - goal.y)),
+                "goal_yaw_error_deg": float(abs(math.degrees(angle_difference(heading.yaw, goal.yaw))))}
 
     def extra_trajectory_columns(self) -> tuple:
         """Columns a model adds after the standard ones in ``trajectory.csv`` (none here)."""
@@ -123,7 +192,20 @@ class WalkResult:
             "wall_time": float(self.wall_time),
             "controller": self.controller,
             "pushes": [[p.t_s, p.fx_n, p.fy_n, p.duration_s] for p in self.pushes],
+            **self.goal_summary(),
         }
+
+
+def _as_pose(goal) -> Pose2 | None:
+    """A goal given as None, a Pose2, (x, y[, yaw]) or a goal WalkCommand, as a Pose2 of floats (or None)."""
+    if goal is None:
+        return None
+    if isinstance(goal, WalkCommand):
+        goal = goal.goal_pose
+    values = [float(v) for v in goal]
+    if len(values) not in (2, 3):
+        raise ValueError(f"goal: must be (x, y) or (x, y, yaw), got {goal!r}")
+    return Pose2(values[0], values[1], values[2] if len(values) == 3 else 0.0)
 
 
 def _first(events, kind):

@@ -30,7 +30,7 @@ PUSH_SYSTEM = "push_force"
 
 
 def extract_events(t: np.ndarray, gait: np.ndarray) -> list[dict]:
-    """Lift-off and touchdown rows from the gait-state log (the foot's position at that moment, m)."""
+    """Lift-off and touchdown rows from the gait-state log (the foot's position, m, and yaw, rad, at that moment)."""
     events = []
     rows = gait.tolist()
     for i in range(1, len(t)):
@@ -41,8 +41,9 @@ def extract_events(t: np.ndarray, gait: np.ndarray) -> list[dict]:
             foot, kind = after.kicking_foot, "liftoff"
         else:
             foot, kind = before.kicking_foot, "touchdown"
-        x, y = after.foot_xy(foot)
-        events.append({"t": float(t[i]), "event": kind, "foot": FOOT_NAMES[foot], "x": float(x), "y": float(y)})
+        x, y, yaw = after.foot_pose(foot)
+        events.append({"t": float(t[i]), "event": kind, "foot": FOOT_NAMES[foot], "x": float(x), "y": float(y),
+                       "yaw": float(yaw)})
     return events
 
 
@@ -245,6 +246,7 @@ def simulate_walking(walking, duration_s: float, progress=None, realtime_rate: f
         gait_state=data["gait_state"], support=data["support"],
         sim_time=float(context.get_time()), wall_time=wall, fell=fell["value"], partial=interrupted,
         fall_reason=fell["reason"], fall_time_s=fell["t"])
+    result.add_walk_anywhere_logs(data)
     if not np.all(np.isfinite(result.com_state)) and not result.fell:
         result.fell, result.fall_reason = True, "the COM state is not finite"
         bad = np.flatnonzero(~np.all(np.isfinite(result.com_state), axis=1))

@@ -1,5 +1,6 @@
-"""The paper's Fig. 10 and Fig. 11 redrawn from a run (matplotlib, no display)."""
+"""The paper's Fig. 10 and Fig. 11 redrawn from a run, and its top view (matplotlib, no display)."""
 
+import math
 from pathlib import Path
 
 import matplotlib
@@ -121,12 +122,38 @@ def save_fig11(result, path: Path) -> None:
     _save(fig, path)
 
 
+def walk_footprints(result) -> list:
+    """The footprints of a run for :func:`path_figure`: (foot, x, y, yaw) of the two feet at the start (the
+    first gait state) and of every touchdown (``events``), m and rad, in time order."""
+    footprints = []
+    if len(result.t):
+        first = result.gait(0)
+        footprints += [(name, *first.foot_pose(foot)) for foot, name in enumerate(("left", "right"))]
+    footprints += [(e["foot"], e["x"], e["y"], e.get("yaw", 0.0)) for e in result.events
+                   if e["event"] == "touchdown"]
+    return footprints
+
+
+def save_walk_path(result, path: Path) -> Path:
+    """``path.png`` of a run: :func:`save_path_figure` of its footprints (:func:`walk_footprints`), the COM
+    path, the referential COM and the goal (``result.goal``, if any)."""
+    goal = result.goal_pose() if hasattr(result, "goal_pose") else getattr(result, "goal", None)
+    title = "Path (top view)"
+    if goal is not None:
+        title += f": goal ({goal[0]:g} m, {goal[1]:g} m, {math.degrees(goal[2]):g} deg)"
+    return save_path_figure(path, footprints=walk_footprints(result), com_xy=result.com_state[:, 0:2],
+                            sole=tuple(result.config.sole), reference_xy=result.reference_com, goal=goal,
+                            title=title)
+
+
 def save_walk_figures(result, out_dir: Path) -> list[Path]:
-    """``fig10.png`` and ``fig11.png`` of a run into ``out_dir``; returns their paths."""
+    """``fig10.png``, ``fig11.png`` and ``path.png`` (the top view) of a run into ``out_dir``; returns their
+    paths."""
     out_dir = Path(out_dir)
-    paths = [out_dir / "fig10.png", out_dir / "fig11.png"]
+    paths = [out_dir / "fig10.png", out_dir / "fig11.png", out_dir / "path.png"]
     save_fig10(result, paths[0])
     save_fig11(result, paths[1])
+    save_walk_path(result, paths[2])
     return paths
 
 

@@ -74,6 +74,11 @@ BAD_CLI_INPUTS = [
      ["--controller", "zmp-preview"]),
     ("walk_meshcat_on_the_pendulum", ["walk", "--meshcat"], ["--meshcat"]),
     ("walk_urdf_on_the_pendulum", ["walk", "--urdf", "x.urdf"], ["--urdf"]),
+    ("walk_goal_and_command", ["walk", "--goal", "-0.5,0", "--command", "0,0.2,0,0"], ["--goal", "--command"]),
+    ("walk_goal_out_of_range", ["walk", "--goal", "-200,0"], ["--goal", "X", "100"]),
+    ("walk_command_twice_at_one_time", ["walk", "--command", "1,0,0,0", "--command", "1,0.1,0,0"],
+     ["--command", "1"]),
+    ("walk_interactive_without_meshcat", ["walk", "--interactive"], ["--interactive", "--meshcat"]),
     ("walk_stride_beyond_mightys_reach", ["walk", "--model", "mighty", "--stride", "0.3"], ["--stride", "0.1"]),
     ("config_unknown_option", ["config", "--x"], ["--x"]),
     ("config_extra_argument", ["config", "extra"], ["extra"]),
@@ -234,3 +239,79 @@ def test_main_stops_quietly_on_a_closed_stdout(monkeypatch):
     finally:
         os.dup2(saved, fd)
         os.close(saved)
+
+
+class _CommandableSpec:
+    """A model spec like ``base`` whose runner records its keywords (and sets the goal as a model would)."""
+
+    def __init__(self, base, takes_commands=True):
+        self._base, self.takes_commands, self.calls = base, takes_commands, []
+
+    def __getattr__(self, name):
+        return getattr(self._base, name)
+
+    def run(self, config, duration_s, **kwargs):
+        from simreg_drake.core.command import WalkCommand
+        self.calls.append(kwargs)
+        result = self._base.run(config, duration_s, **{k: v for k, v in kwargs.items()
+                                                       if k not in ("walk_command", "interactive")})
+        command = kwargs.get("walk_command")
+        if isinstance(command, WalkCommand):
+            result.goal = command.goal_pose
+        return result
+
+
+def _walk_with(monkeypatch, spec, tmp_path, *argv):
+    monkeypatch.setattr(commands, "model_spec", lambda name: spec)
+    return main_exit_code(["walk", "--duration", "0.2", "--no-figures", "--out", tmp_path / "o", *argv])
+
+
+def test_walk_passes_the_commands_to_the_runner_only_when_given(monkeypatch, tmp_path, capsys):
+    """The paper's walk calls spec.run as before; --goal passes its WalkCommand, --command the sorted schedule."""
+    import json
+    import math
+
+    from simreg_drake.core.command import TimedCommand, WalkCommand
+    spec = _CommandableSpec(MODELS["pendulum"])
+    assert _walk_with(monkeypatch, spec, tmp_path) == 0
+    assert "walk_command" not in spec.calls[-1] and "interactive" not in spec.calls[-1]
+    assert json.loads((tmp_path / "o" / "summary.json").read_text())["goal"] is None
+    assert _walk_with(monkeypatch, spec, tmp_path, "--goal", "-0.5,0,90") == 0
+    assert spec.calls[-1]["walk_command"] == WalkCommand.goal(-0.5, 0.0, math.radians(90.0))
+    assert "interactive" not in spec.calls[-1]
+    summary = json.loads((tmp_path / "o" / "summary.json").read_text())
+    assert summary["goal"] == [-0.5, 0.0, 90.0] and summary["goal_position_error_m"] > 0.4
+    assert _walk_with(monkeypatch, spec, tmp_path, "--command", "3,0,0,30", "--command", "0,0.2,0,0") == 0
+    assert spec.calls[-1]["walk_command"] == (TimedCommand(0.0, WalkCommand.velocity(0.2, 0.0, 0.0)),
+                                              TimedCommand(3.0, WalkCommand.velocity(0.0, 0.0, math.radians(30.0))))
+    capsys.readouterr()
+
+
+def test_walk_commands_need_a_model_that_takes_them(monkeypatch, tmp_path, capsys):
+    """--goal / --command with a model whose spec has no takes_commands: exit 2 naming the option, nothing run."""
+    spec = _CommandableSpec(MODELS["pendulum"], takes_commands=False)
+    for argv, option in ((["--goal", "1,0"], "--goal"), (["--command", "0,0.2,0,0"], "--command")):
+        assert _walk_with(monkeypatch, spec, tmp_path, *argv) == 2
+        (line,) = error_lines(capsys.readouterr().err)
+        assert line.startswith(ERROR_PREFIX + option) and "pendulum" in line
+    assert spec.calls == [] and not (tmp_path / "o").exists()
+
+
+def test_walk_command_keywords_of_interactive():
+    """--interactive --meshcat adds interactive=True (alone or beside a goal); without --meshcat it is refused."""
+    import argparse
+
+    from simreg_drake.core.command import WalkCommand
+    spec = _CommandableSpec(MODELS["mighty"])
+    args = argparse.Namespace(goal=None, commands=None, interactive=True, meshcat=True)
+    assert commands.walk_command_from_args(args, spec) == {"interactive": True}
+    args.goal = WalkCommand.goal(1.0, 0.0)
+    assert commands.walk_command_from_args(args, spec) == {"walk_command": args.goal, "interactive": True}
+    args.meshcat = False
+    with pytest.raises(SimregError, match="^--interactive: needs --meshcat"):
+        commands.walk_command_from_args(args, spec)
+    with pytest.raises(SimregError, match="^--interactive"):
+        commands.walk_command_from_args(argparse.Namespace(goal=None, commands=None, interactive=True,
+                                                           meshcat=True), _CommandableSpec(spec, False))
+    plain = argparse.Namespace(goal=None, commands=None, interactive=False, meshcat=False)
+    assert commands.walk_command_from_args(plain, _CommandableSpec(spec, False)) == {}

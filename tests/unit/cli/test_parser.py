@@ -101,3 +101,40 @@ def test_a_command_is_required(capsys):
     """No command exits 2 naming the missing 'command'."""
     code, err = _refused(capsys)
     assert code == 2 and "command" in err
+
+
+def _parse_joined(*argv):
+    from simreg_drake.core.command import attach_option_values
+    return build_parser().parse_args(attach_option_values(list(argv)))
+
+
+def test_walk_goal_and_command_options():
+    """--goal X,Y[,YAW_DEG] is a goal WalkCommand (a negative X too, once joined); --command repeats; off by default."""
+    import math
+
+    from simreg_drake.core.command import TimedCommand, WalkCommand
+    a = _parse("walk")
+    assert (a.goal, a.commands, a.interactive) == (None, None, False)
+    assert _parse_joined("walk", "--goal", "-0.5,0").goal == WalkCommand.goal(-0.5, 0.0, 0.0)
+    assert _parse("walk", "--goal", "0.6,0.4,90").goal == WalkCommand.goal(0.6, 0.4, math.radians(90.0))
+    b = _parse_joined("walk", "--command", "0,0.2,0,0", "--command", "3,-0.1,0,30", "--meshcat", "--interactive")
+    assert b.commands == [TimedCommand(0.0, WalkCommand.velocity(0.2, 0.0, 0.0)),
+                          TimedCommand(3.0, WalkCommand.velocity(-0.1, 0.0, math.radians(30.0)))]
+    assert b.command == "walk" and b.interactive and b.meshcat and b.goal is None
+
+
+@pytest.mark.parametrize("argv, tokens", [
+    (("walk", "--goal", "1,0", "--command", "0,0.2,0,0"), ["--command", "--goal", "not allowed"]),
+    (("walk", "--goal", "1,200"), ["--goal", "Y", "100"]),
+    (("walk", "--goal", "1"), ["--goal", "X,Y,YAW_DEG"]),
+    (("walk", "--command", "0,2,0,0"), ["--command", "VX", "1"]),
+    (("walk", "--command", "0,0.1,0"), ["--command", "T,VX,VY,WZ"]),
+])
+def test_bad_goal_or_command_exits_2_naming_it(capsys, argv, tokens):
+    """--goal with --command, or a value out of range, exits 2 naming the option and the field."""
+    with pytest.raises(SystemExit) as e:
+        _parse_joined(*argv)
+    err = capsys.readouterr().err
+    assert e.value.code == 2
+    for token in tokens:
+        assert token in err, (token, err)

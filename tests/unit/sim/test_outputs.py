@@ -10,8 +10,10 @@ import pytest
 from simreg_drake.core.push import Push
 from simreg_drake.models.pendulum import run_walk
 from simreg_drake.sim import outputs
-from simreg_drake.sim.outputs import (EVENT_COLUMNS, TRAJECTORY_COLUMNS, atomic_write, file_mode,
-                                      write_events_csv, write_outputs)
+from simreg_drake.core.command import WalkCommand
+from simreg_drake.sim.outputs import (EVENT_COLUMNS, TRAJECTORY_COLUMNS, WALK_ANYWHERE_COLUMNS, atomic_write,
+                                      file_mode, write_events_csv, write_outputs, write_trajectory_csv)
+from simreg_drake.sim.results import FullBodyResult, WalkResult
 
 
 @pytest.fixture(scope="module")
@@ -30,18 +32,21 @@ def test_write_outputs_writes_the_three_files(default_walk, tmp_path):
 
     with open(tmp_path / "events.csv", newline="") as f:
         rows = list(csv.reader(f))
-    assert tuple(rows[0]) == EVENT_COLUMNS == ("t", "event", "foot", "x", "y", "fx", "fy", "duration")
+    assert tuple(rows[0]) == EVENT_COLUMNS == ("t", "event", "foot", "x", "y", "fx", "fy", "duration", "yaw")
     body = rows[1:]
     assert {r[1] for r in body} == {"liftoff", "touchdown"} and {r[2] for r in body} <= {"left", "right"}
     assert sum(r[1] == "touchdown" for r in body) == 6
-    assert all(r[5:] == ["", "", ""] for r in body)  # no push: its columns are empty
+    assert all(r[5:8] == ["", "", ""] for r in body)  # no push: its columns are empty
+    assert all(r[8] == "0.000000" for r in body)  # the straight walk: soles at yaw 0
     ts = [float(r[0]) for r in body]
     assert ts == sorted(ts) and ts[0] == pytest.approx(default_walk.events[0]["t"], abs=1e-4)
 
     with open(tmp_path / "trajectory.csv", newline="") as f:
         reader = csv.DictReader(f)
         header, traj = reader.fieldnames, list(reader)
-    assert tuple(header) == TRAJECTORY_COLUMNS and header[-2:] == ["support", "theta"]
+    assert tuple(header) == TRAJECTORY_COLUMNS + WALK_ANYWHERE_COLUMNS
+    assert header[21:23] == ["support", "theta"] and header[23:] == ["ref_yaw", "left_yaw", "right_yaw", "cmd_vx",
+                                                                     "cmd_vy", "cmd_wz"]
     assert len(traj) == len(default_walk.t) == 5001
     t = np.array([float(r["t"]) for r in traj])
     assert np.all(np.diff(t) > 0) and np.max(np.diff(t)) <= 0.001 + 1e-9 and t[-1] == pytest.approx(5.0)
@@ -49,7 +54,7 @@ def test_write_outputs_writes_the_three_files(default_walk, tmp_path):
     theta = np.array([float(r["theta"]) for r in traj])
     assert theta.min() == 0.0 and theta.max() == pytest.approx(1.0, abs=1e-3)
     for r in traj[:: max(1, len(traj) // 50)]:
-        for c in TRAJECTORY_COLUMNS:
+        for c in TRAJECTORY_COLUMNS + WALK_ANYWHERE_COLUMNS:
             if c != "support":
                 float(r[c])
 
@@ -74,6 +79,7 @@ def test_push_rows_in_events_csv(default_config, tmp_path):
     i = int(np.searchsorted(r.t, 0.3))
     assert float(row["x"]) == pytest.approx(r.com_state[i, 0], abs=1e-6)
     assert all(x["fx"] == "" for x in rows if x["event"] != "push")
+    assert row["yaw"] == "" and all(x["yaw"] == "0.000000" for x in rows if x["event"] != "push")
 
 
 def test_failed_write_keeps_the_old_file_and_no_temp(tmp_path):
@@ -135,3 +141,57 @@ def test_partial_run_is_written_as_such(default_config, tmp_path):
     assert write_outputs(r, tmp_path)["partial"] is True
     assert json.loads((tmp_path / "summary.json").read_text())["partial"] is True
     assert len((tmp_path / "trajectory.csv").read_text().splitlines()) == len(r.t) + 1
+
+
+def _csv(path):
+    with open(path, newline="") as f:
+        reader = csv.DictReader(f)
+        return reader.fieldnames, list(reader)
+
+
+def test_paper_walk_writes_zeros_in_the_walk_anywhere_columns(default_config, tmp_path):
+    """A 1.5 s paper walk: trajectory.csv ends with the six walk-anywhere columns, all 0; events' yaw 0; goal null."""
+    r = run_walk(default_config, 1.5)
+    summary = write_outputs(r, tmp_path)
+    header, rows = _csv(tmp_path / "trajectory.csv")
+    assert tuple(header[-6:]) == WALK_ANYWHERE_COLUMNS == ("ref_yaw", "left_yaw", "right_yaw", "cmd_vx", "cmd_vy",
+                                                            "cmd_wz")
+    assert len(rows) == len(r.t) == 1501
+    assert {row[c] for row in rows for c in WALK_ANYWHERE_COLUMNS} == {"0.000000"}
+    assert {row["support"] for row in rows} == {"double", "left", "right"}  # it walked
+    _, events = _csv(tmp_path / "events.csv")
+    assert events and {e["yaw"] for e in events} == {"0.000000"}
+    data = json.loads((tmp_path / "summary.json").read_text())
+    assert data["goal"] is None and data["goal_position_error_m"] is None and data["goal_yaw_error_deg"] is None
+    assert summary["goal"] is None
+
+
+def test_walk_anywhere_columns_come_from_the_logs_after_the_models_own(default_config, tmp_path):
+    """With foot_yaws and walk_command logged, trajectory.csv writes them; a model's own columns keep their place."""
+    base = run_walk(default_config, 0.05)
+    n = len(base.t)
+    yaws = np.column_stack([np.linspace(0.0, 0.1, n), np.linspace(0.0, -0.2, n)])
+    r = FullBodyResult.extending(
+        base, measured_zmp=np.zeros((n, 2)), com_position=np.zeros((n, 3)), torso_z=np.full(n, 0.3),
+        foot_yaws=yaws, walk_command=np.tile(list(WalkCommand.velocity(0.2, 0.05, 0.5)), (n, 1)))
+    write_trajectory_csv(r, tmp_path / "trajectory.csv")
+    header, rows = _csv(tmp_path / "trajectory.csv")
+    assert tuple(header) == TRAJECTORY_COLUMNS + r.extra_trajectory_columns() + WALK_ANYWHERE_COLUMNS
+    last = rows[-1]
+    assert (float(last["left_yaw"]), float(last["right_yaw"])) == (0.1, -0.2)
+    assert (last["cmd_vx"], last["cmd_vy"], last["cmd_wz"]) == ("0.200000", "0.050000", "0.500000")
+    assert last["pelvis_z"] == "0.300000" and last["ref_yaw"] == "0.000000"
+
+
+def test_events_csv_writes_each_foot_events_yaw(tmp_path):
+    """events.csv's yaw column: the event's yaw (0 when an event carries none), empty for a push."""
+    r = WalkResult(config=None, t=np.zeros(0), reference_com=None, com_state=None, simulated_zmp=None,
+                   desired_zmp=None, foot_targets=None, foot_positions=None, gait_state=None, support=None,
+                   sim_time=0.0, wall_time=0.0, fell=False,
+                   events=[{"t": 0.1, "event": "liftoff", "foot": "right", "x": 0.0, "y": -0.05, "yaw": -0.25},
+                           {"t": 0.2, "event": "push", "foot": "", "x": 0.0, "y": 0.0, "fx": 1.0, "fy": 0.0,
+                            "duration": 0.1},
+                           {"t": 0.3, "event": "touchdown", "foot": "right", "x": 0.2, "y": -0.05}])
+    write_events_csv(r, tmp_path / "events.csv")
+    _, rows = _csv(tmp_path / "events.csv")
+    assert [row["yaw"] for row in rows] == ["-0.250000", "", "0.000000"]

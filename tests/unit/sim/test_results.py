@@ -6,7 +6,9 @@ import numpy as np
 import pytest
 
 from simreg_drake.config import WalkConfig
+from simreg_drake.core.command import WalkCommand
 from simreg_drake.core.gait import DOUBLE, LEFT, RIGHT, SINGLE, WALKING, GaitState
+from simreg_drake.core.heading import Pose2
 from simreg_drake.core.push import Push
 from simreg_drake.sim.results import FullBodyResult, ReplayResult, WalkResult
 
@@ -15,7 +17,8 @@ FY = CFG.foot_y_m
 SUMMARY_KEYS = {"steps", "steps_commanded", "recovery_steps", "adaptive_stepping", "stride_m", "reading", "fell",
                 "fall_reason", "fall_time_s", "partial",
                 "final_com_speed", "final_com", "final_feet_midpoint", "max_zmp_outside_support",
-                "first_liftoff_time", "first_touchdown_time", "sim_time", "wall_time", "controller", "pushes"}
+                "first_liftoff_time", "first_touchdown_time", "sim_time", "wall_time", "controller", "pushes",
+                "goal", "goal_position_error_m", "goal_yaw_error_deg"}
 
 
 def synthetic(n=4, **extra):
@@ -116,3 +119,61 @@ def test_full_body_result_columns_and_zmp_error():
     assert s["max_landing_error_m"] == 0.002 and s["min_torso_height_fraction"] == pytest.approx(0.3 / 0.31)
     unloaded = FullBodyResult(**synthetic(), measured_zmp=np.full((4, 2), np.nan))
     assert all(math.isnan(v) for v in unloaded.zmp_error_stats())
+
+
+def _turned(left_yaw, right_yaw, **extra):
+    """The synthetic result with the last gait row's soles turned to ``left_yaw`` and ``right_yaw`` (rad)."""
+    base = synthetic()
+    rows = base["gait_state"].copy()
+    full = [list(GaitState(*row.tolist())) for row in rows]
+    full[-1] = list(GaitState(*full[-1])._replace(left_yaw=left_yaw, right_yaw=right_yaw, commanded=1.0))
+    return WalkResult(**{**base, "gait_state": np.array(full)}, **extra)
+
+
+def test_summary_goal_fields_are_null_without_a_goal():
+    """No goal (the paper's walk): goal, goal_position_error_m and goal_yaw_error_deg are None."""
+    s = WalkResult(**synthetic()).summary()
+    assert (s["goal"], s["goal_position_error_m"], s["goal_yaw_error_deg"]) == (None, None, None)
+
+
+def test_summary_goal_errors_from_the_final_com_and_feet_heading():
+    """With a goal: [x, y, yaw_deg], the final COM's distance to it and |feet heading - goal yaw| in degrees."""
+    r = _turned(1.5, 1.7, goal=Pose2(0.2, 0.1, math.pi / 2))
+    s = r.summary()
+    assert s["goal"] == pytest.approx([0.2, 0.1, 90.0])
+    assert s["goal_position_error_m"] == pytest.approx(math.hypot(0.15 - 0.2, 0.0 - 0.1))
+    assert s["goal_yaw_error_deg"] == pytest.approx(math.degrees(1.6 - math.pi / 2))
+    # Wrapped across +-180 deg; a goal as (x, y, yaw) or a goal WalkCommand reads the same.
+    across = _turned(3.13, 3.13, goal=(0.15, 0.0, math.radians(-179.0))).summary()
+    assert across["goal_position_error_m"] == pytest.approx(0.0, abs=1e-12)
+    assert across["goal_yaw_error_deg"] == pytest.approx(360.0 - 179.0 - math.degrees(3.13))
+    command = _turned(0.0, 0.0, goal=WalkCommand.goal(0.15, 0.0, 0.0)).summary()
+    assert command["goal"] == [0.15, 0.0, 0.0] and command["goal_yaw_error_deg"] == 0.0
+    assert _turned(0.0, 0.0, goal=(1.0, 2.0)).summary()["goal"] == [1.0, 2.0, 0.0]
+
+
+def test_walk_anywhere_values_are_zero_for_the_paper():
+    """ref_yaw, the feet's yaws and the commanded velocity are all 0 without yaws or command logs (old rows too)."""
+    r = WalkResult(**synthetic())
+    assert (r.walk_command, r.foot_yaws, r.goal) == (None, None, None)
+    np.testing.assert_array_equal(r.walk_anywhere_values(), np.zeros((4, 6)))
+    old = WalkResult(**{**synthetic(), "gait_state": synthetic()["gait_state"][:, :13]})  # rows before the yaws
+    np.testing.assert_array_equal(old.walk_anywhere_values(), np.zeros((4, 6)))
+
+
+def test_walk_anywhere_values_read_the_gait_state_and_the_logs():
+    """ref_yaw is the pivot's yaw; the feet's yaws come from foot_yaws when logged, the velocity from walk_command."""
+    r = _turned(0.3, -0.2)
+    v = r.walk_anywhere_values()
+    assert v[-1].tolist() == [-0.2, 0.3, -0.2, 0.0, 0.0, 0.0]  # the last row pivots on the right foot
+    yaws = np.array([[0.0, 0.0], [0.0, 0.1], [0.0, 0.2], [0.05, 0.25]])
+    cmd = np.array([list(WalkCommand.velocity(0.2, -0.05, 0.5))] * 4)
+    r.add_walk_anywhere_logs({"foot_yaws": yaws, "walk_command": cmd, "gait_state": None})
+    v = r.walk_anywhere_values()
+    np.testing.assert_array_equal(v[:, 1:3], yaws)
+    np.testing.assert_array_equal(v[:, 3:6], np.tile([0.2, -0.05, 0.5], (4, 1)))
+    assert v[-1, 0] == -0.2
+    extended = ReplayResult.extending(r)
+    np.testing.assert_array_equal(extended.foot_yaws, yaws)
+    r.add_walk_anywhere_logs({})  # absent logs leave the result as it is
+    np.testing.assert_array_equal(r.walk_command, cmd)

@@ -36,9 +36,20 @@ def test_extract_events_from_the_gait_log():
     gait = np.array([_g(DOUBLE, LEFT), _g(SINGLE, LEFT), _g(SINGLE, LEFT), _g(DOUBLE, RIGHT, (0.3, -0.05)),
                      _g(DOUBLE, RIGHT, (0.3, -0.05))])
     assert extract_events(t, gait) == [
-        {"t": 0.001, "event": "liftoff", "foot": "right", "x": 0.0, "y": -FY},
-        {"t": 0.003, "event": "touchdown", "foot": "right", "x": 0.3, "y": -0.05}]
+        {"t": 0.001, "event": "liftoff", "foot": "right", "x": 0.0, "y": -FY, "yaw": 0.0},
+        {"t": 0.003, "event": "touchdown", "foot": "right", "x": 0.3, "y": -0.05, "yaw": 0.0}]
     assert extract_events(t[:1], gait[:1]) == []
+
+
+def test_extract_events_carry_the_feet_yaws():
+    """A lift-off gives the kicking sole's yaw where it stood, a touchdown the yaw it landed with (gait state)."""
+    g0 = GaitState(*_g(DOUBLE, LEFT))._replace(left_yaw=0.1, right_yaw=-0.2, commanded=1.0)
+    lifted = g0._replace(phase=SINGLE, kick0_yaw=-0.2)
+    landed = lifted._replace(phase=DOUBLE, pivot=float(RIGHT), right_x=0.2, right_yaw=0.4)
+    events = extract_events(np.array([0.0, 0.001, 0.002]), np.array([list(g0), list(lifted), list(landed)]))
+    assert [(e["event"], e["foot"], e["yaw"]) for e in events] == [("liftoff", "right", -0.2),
+                                                                  ("touchdown", "right", 0.4)]
+    assert (events[1]["x"], events[1]["y"]) == (0.2, -FY)
 
 
 def test_add_push_events_lists_the_applied_pushes_in_time_order():
