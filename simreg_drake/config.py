@@ -147,13 +147,16 @@ class WalkAnywhereConfig:
     """Eq. (7)'s iota within this below 0 counts as 0 (a COM at rest does not step; m^2, [0, 1e-3])."""
     replan_before_theta: float = 0.5
     """The landing of the swing under way follows the command until this swing progress ([0, 1])."""
+    min_swing_s: float = 0.0
+    """A swing lasts at least this long (s, [0, 1]): theta of eq. (10) is held to the elapsed fraction of it,
+    so a short step lifts the foot for that long (the full body's COM needs it to move onto the pivot)."""
 
     def validate(self) -> "WalkAnywhereConfig":
         if not isinstance(self.enabled, bool):
             raise ConfigError(f"walk_anywhere.enabled: must be true or false, got {self.enabled!r}")
         for name, lo, hi in (("max_yaw_deg", 0.0, 45.0), ("clearance_m", 0.0, 0.05),
                              ("target_beyond", 0.0, 0.5), ("iota_deadband_m2", 0.0, 1e-3),
-                             ("replan_before_theta", 0.0, 1.0)):
+                             ("replan_before_theta", 0.0, 1.0), ("min_swing_s", 0.0, 1.0)):
             v = getattr(self, name)
             if not _finite(v) or not lo <= v <= hi or (name == "max_yaw_deg" and v == 0.0):
                 bracket = "(" if name == "max_yaw_deg" else "["

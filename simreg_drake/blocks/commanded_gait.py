@@ -18,7 +18,7 @@ from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 from ..core.command import WALK_COMMAND_SIZE, StepLimits, WalkCommand, plan_step
 from ..core.gait import DOUBLE, LEFT, SETTLED, SINGLE, STOPPING, WALKING, GaitState
 from ..core.heading import (Pose2, angle_difference, feet_heading, pose_swing_progress, realigned_reference,
-                            rotated_sole_edges, to_heading, to_world)
+                            rotated_sole_edges, timed_swing_progress, to_heading, to_world)
 from ..core.polygon import Sole, inside_edges
 
 _STAY = ("stay",)
@@ -63,7 +63,9 @@ class CommandedGaitTransition(LeafSystem):
       ``replan_before_theta`` the landing follows the command (planned
       again from the pivot and the lift-off pose).  Touchdown when theta of
       eq. (10) with yaw (:func:`~simreg_drake.core.heading.pose_swing_progress`,
-      the yaw weighted by the sole's half length) reaches 1, or on the
+      the yaw weighted by the sole's half length, and at most the elapsed
+      fraction of ``min_swing_s``, so a short step still swings that long)
+      reaches 1, or on the
       ``foot_contact`` input (optional, the full body) once theta >=
       ``contact_touchdown_theta``: the foot stands where it is with the
       landing yaw, becomes the pivot, and the step's duration is kept (the
@@ -105,7 +107,7 @@ class CommandedGaitTransition(LeafSystem):
 
     def __init__(self, *, sole: Sole, r: float, limits: StepLimits, initial_feet, initial_com_m=(0.0, 0.0),
                  first_swing_foot: str = "right", settle_speed_mps: float = 0.05, period_s: float = 0.001,
-                 contact_touchdown_theta: float = 1.0, replan_before_theta: float = 0.5):
+                 contact_touchdown_theta: float = 1.0, replan_before_theta: float = 0.5, min_swing_s: float = 0.0):
         super().__init__()
         self._sole = tuple(sole)
         self._r = float(r)
@@ -116,6 +118,7 @@ class CommandedGaitTransition(LeafSystem):
         self._settle_speed = float(settle_speed_mps)
         self._contact_theta = float(contact_touchdown_theta)
         self._replan_theta = float(replan_before_theta)
+        self._min_swing = float(min_swing_s)
         # The yaw weight of eq. (10) with yaw: the toe's travel when the sole turns.
         self._yaw_length = 0.5 * (self._sole[0] + self._sole[1])
         self.com_state_input = self.DeclareVectorInputPort("com_state", 4)
@@ -171,9 +174,11 @@ class CommandedGaitTransition(LeafSystem):
         yaws = self.filtered_foot_yaws_input.Eval(context).tolist()
         return Pose2(feet[2 * k], feet[2 * k + 1], yaws[k])
 
-    def progress(self, g: GaitState, foot_pose) -> float:
-        """Theta of eq. (10) with yaw for the kicking foot at ``foot_pose``."""
-        return pose_swing_progress(foot_pose, g.kick0_pose, g.landing_pose, self._yaw_length)
+    def progress(self, g: GaitState, foot_pose, t: float) -> float:
+        """Theta of eq. (10) with yaw for the kicking foot at ``foot_pose`` at time ``t`` (s), at most the
+        elapsed fraction of the minimum swing time (:func:`~simreg_drake.core.heading.timed_swing_progress`)."""
+        return timed_swing_progress(pose_swing_progress(foot_pose, g.kick0_pose, g.landing_pose, self._yaw_length),
+                                    t - g.liftoff_t, self._min_swing)
 
     def _plan(self, g: GaitState, kicking, context):
         cmd = WalkCommand(*self.walk_command_input.Eval(context).tolist())
@@ -189,7 +194,7 @@ class CommandedGaitTransition(LeafSystem):
         t = context.get_time()
         if g.is_single:
             foot = self._foot_pose(g, context)
-            theta = self.progress(g, foot)
+            theta = self.progress(g, foot, t)
             if theta >= 1.0:
                 return _LAND
             if theta >= self._contact_theta and self.foot_contact_input.HasValue(context) \
@@ -247,7 +252,7 @@ class CommandedGaitTransition(LeafSystem):
         if g.is_single and g.stage == WALKING:
             pivot = g.foot_pose(g.pivot_foot)
             if not inside_edges(rotated_sole_edges(*pivot, *self._sole), g.ref_x, g.ref_y):
-                theta = self.progress(g, self._foot_pose(g, context))
+                theta = self.progress(g, self._foot_pose(g, context), context.get_time())
                 lw = to_heading(pivot, g.landing_x, g.landing_y)[1]
                 rx, ry = to_world(pivot, self._r * g.stride_u, (1.0 - theta) * self._r * g.stride_w + theta * lw)
         output.SetFromVector((rx, ry))

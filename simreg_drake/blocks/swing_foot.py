@@ -3,7 +3,7 @@
 from pydrake.systems.framework import LeafSystem
 
 from ..core.gait import GAIT_STATE_SIZE, GaitState
-from ..core.heading import Pose2, pose_swing_progress
+from ..core.heading import Pose2, pose_swing_progress, timed_swing_progress
 from ..core.swing import swing_height_function, swing_progress
 
 
@@ -22,7 +22,8 @@ class SwingFootTrajectory(LeafSystem):
     Walk-anywhere (a gait state with ``commanded`` = 1): theta is eq. (10)
     with yaw toward the planned landing pose
     (:func:`~simreg_drake.core.heading.pose_swing_progress`, the yaw
-    weighted by ``yaw_length_m``), the kicking sole's yaw from the optional
+    weighted by ``yaw_length_m``, at most the elapsed fraction of
+    ``min_swing_s`` as the gait transition reads it), the kicking sole's yaw from the optional
     ``filtered_foot_yaws`` (rad, left, right).  ``foot_yaws`` (rad): the
     standing soles' yaws of the gait state, the kicking sole's filtered yaw
     (0 in the paper's walk).
@@ -39,18 +40,20 @@ class SwingFootTrajectory(LeafSystem):
         - foot_yaws
     """
 
-    def __init__(self, swing_height_m: float, profile: str = "ellipse", yaw_length_m: float = 0.0475):
+    def __init__(self, swing_height_m: float, profile: str = "ellipse", yaw_length_m: float = 0.0475,
+                 min_swing_s: float = 0.0):
         super().__init__()
         self._h = float(swing_height_m)
         self._height = swing_height_function(profile)
         self._yaw_length = float(yaw_length_m)
+        self._min_swing = float(min_swing_s)
         self.gait_state_input = self.DeclareVectorInputPort("gait_state", GAIT_STATE_SIZE)
         self.filtered_foot_positions_input = self.DeclareVectorInputPort("filtered_foot_positions", 4)
         self.filtered_foot_yaws_input = self.DeclareVectorInputPort("filtered_foot_yaws", 2)
         inputs = {p.ticket() for p in (self.gait_state_input, self.filtered_foot_positions_input,
                                        self.filtered_foot_yaws_input)}
         self.foot_positions_output = self.DeclareVectorOutputPort(
-            "foot_positions", 6, self._calc_foot_positions, prerequisites_of_calc=inputs)
+            "foot_positions", 6, self._calc_foot_positions, prerequisites_of_calc=inputs | {self.time_ticket()})
         self.foot_yaws_output = self.DeclareVectorOutputPort(
             "foot_yaws", 2, self._calc_foot_yaws,
             prerequisites_of_calc={self.gait_state_input.ticket(), self.filtered_foot_yaws_input.ticket()})
@@ -76,7 +79,8 @@ class SwingFootTrajectory(LeafSystem):
             p = feet[2 * k:2 * k + 2]
             if g.is_commanded:
                 foot = Pose2(p[0], p[1], self._kicking_yaw(g, context))
-                theta = pose_swing_progress(foot, g.kick0_pose, g.landing_pose, self._yaw_length)
+                theta = timed_swing_progress(pose_swing_progress(foot, g.kick0_pose, g.landing_pose, self._yaw_length),
+                                             context.get_time() - g.liftoff_t, self._min_swing)
             else:
                 theta = swing_progress(p, g.kick0_xy, g.radius)
             out[3 * k:3 * k + 2] = p

@@ -306,3 +306,15 @@ def pose_swing_progress(foot, kick0, landing, yaw_length_m: float) -> float:
     if radius <= 0.0:
         return 1.0
     return min(pose_distance(kick0, foot, yaw_length_m) / radius, 1.0)
+
+
+def timed_swing_progress(theta: float, elapsed_s: float, min_swing_s: float) -> float:
+    """Theta held to at most the elapsed fraction of a minimum swing time: min(theta, elapsed / min_swing).
+
+    A short step (a turn in place, a step of a few cm) would otherwise land
+    a few ticks after it lifts, before the COM has moved onto the pivot;
+    with ``min_swing_s`` = 0 theta is unchanged.
+    """
+    if min_swing_s <= 0.0:
+        return theta
+    return min(theta, max(elapsed_s, 0.0) / min_swing_s)

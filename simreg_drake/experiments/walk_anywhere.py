@@ -120,7 +120,7 @@ def run_commands(model: str, schedule=COMMAND_SEQUENCE, duration_s: float = 13.0
     out["segments"] = []
     for e, t1 in zip(schedule, times[1:]):
         seg = segment_means(result, e.t_s, t1)
-        seg.update(t0_s=e.t_s, t1_s=t1, command=[e.command.vx, e.command.vy, math.degrees(e.command.wz)])
+        seg.update(t0_s=e.t_s, t1_s=t1, command=[e.command.vx_mps, e.command.vy_mps, math.degrees(e.command.wz_radps)])
         out["segments"].append(seg)
     return out
 

@@ -78,7 +78,7 @@ def add_walking_controller(builder: DiagramBuilder, config: WalkConfig, com_stat
             sole=c.sole, r=c.r, limits=c.step_limits(), initial_feet=c.initial_feet, initial_com_m=c.initial_com_m,
             first_swing_foot=c.first_swing_foot, settle_speed_mps=c.settle_speed_mps, period_s=c.control_period_s,
             contact_touchdown_theta=contact_touchdown_theta,
-            replan_before_theta=c.walk_anywhere.replan_before_theta))
+            replan_before_theta=c.walk_anywhere.replan_before_theta, min_swing_s=c.walk_anywhere.min_swing_s))
     else:
         s["gait_transition"] = builder.AddNamedSystem("gait_transition", GaitTransition(
             sole=c.sole, stride_m=c.stride_m, r=c.r, steps=c.steps, initial_feet=c.initial_feet,
@@ -99,7 +99,8 @@ def add_walking_controller(builder: DiagramBuilder, config: WalkConfig, com_stat
     else:
         s["foot_filter"] = builder.AddNamedSystem("foot_filter", FootTargetFilter(c.filter_tau_s, 4))
     s["swing_foot"] = builder.AddNamedSystem("swing_foot", SwingFootTrajectory(
-        c.swing_height_m, c.swing_profile, yaw_length_m=0.5 * (c.sole_toe_m + c.sole_heel_m)))
+        c.swing_height_m, c.swing_profile, yaw_length_m=0.5 * (c.sole_toe_m + c.sole_heel_m),
+        min_swing_s=c.walk_anywhere.min_swing_s if commanded else 0.0))
     s["ip_observer"] = builder.AddNamedSystem("ip_observer", IpObserver(
         gravity_mps2=c.gravity_mps2, com_height_m=c.com_height_m,
         observer_bandwidth_radps=c.observer_bandwidth_radps, initial_com_m=c.initial_com_m))
