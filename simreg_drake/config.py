@@ -150,13 +150,17 @@ class WalkAnywhereConfig:
     min_swing_s: float = 0.0
     """A swing lasts at least this long (s, [0, 1]): theta of eq. (10) is held to the elapsed fraction of it,
     so a short step lifts the foot for that long (the full body's COM needs it to move onto the pivot)."""
+    liftoff_capture_margin_m: float = -1.0
+    """>= 0: a foot lifts only once the COM's capture point is within this (m) of the pivot sole across the
+    pivot's heading, besides the paper's rule (the desired ZMP in the pivot sole); negative: off ([-1, 0.1])."""
 
     def validate(self) -> "WalkAnywhereConfig":
         if not isinstance(self.enabled, bool):
             raise ConfigError(f"walk_anywhere.enabled: must be true or false, got {self.enabled!r}")
         for name, lo, hi in (("max_yaw_deg", 0.0, 45.0), ("clearance_m", 0.0, 0.05),
                              ("target_beyond", 0.0, 0.5), ("iota_deadband_m2", 0.0, 1e-3),
-                             ("replan_before_theta", 0.0, 1.0), ("min_swing_s", 0.0, 1.0)):
+                             ("replan_before_theta", 0.0, 1.0), ("min_swing_s", 0.0, 1.0),
+                             ("liftoff_capture_margin_m", -1.0, 0.1)):
             v = getattr(self, name)
             if not _finite(v) or not lo <= v <= hi or (name == "max_yaw_deg" and v == 0.0):
                 bracket = "(" if name == "max_yaw_deg" else "["

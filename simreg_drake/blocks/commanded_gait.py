@@ -54,7 +54,11 @@ class CommandedGaitTransition(LeafSystem):
       of a leading side step dropped, :func:`reference_stride`), and the
       kicking foot lifts when the desired ZMP is inside the pivot's turned
       sole (the paper's lift-off rule; its second condition, the reference
-      outside the sole, is dropped: a turn in place must still step).  No
+      outside the sole, is dropped: a turn in place must still step) and,
+      with ``liftoff_capture_margin_m`` >= 0, the COM's capture point
+      (``omega`` in 1/s) is within that margin of the pivot sole across its
+      heading (a robot whose COM lags its ZMP lifts only once its weight is
+      on the pivot).  No
       step (stopped, or the goal reached): the two-stage stop of the
       ``modified`` reading in the feet's heading frame, ref = (feet
       midpoint along the heading, the landed foot across it), then the
@@ -107,7 +111,8 @@ class CommandedGaitTransition(LeafSystem):
 
     def __init__(self, *, sole: Sole, r: float, limits: StepLimits, initial_feet, initial_com_m=(0.0, 0.0),
                  first_swing_foot: str = "right", settle_speed_mps: float = 0.05, period_s: float = 0.001,
-                 contact_touchdown_theta: float = 1.0, replan_before_theta: float = 0.5, min_swing_s: float = 0.0):
+                 contact_touchdown_theta: float = 1.0, replan_before_theta: float = 0.5, min_swing_s: float = 0.0,
+                 liftoff_capture_margin_m: float = -1.0, omega: float = 6.0):
         super().__init__()
         self._sole = tuple(sole)
         self._r = float(r)
@@ -119,6 +124,8 @@ class CommandedGaitTransition(LeafSystem):
         self._contact_theta = float(contact_touchdown_theta)
         self._replan_theta = float(replan_before_theta)
         self._min_swing = float(min_swing_s)
+        self._capture_margin = float(liftoff_capture_margin_m)
+        self._omega = float(omega)
         # The yaw weight of eq. (10) with yaw: the toe's travel when the sole turns.
         self._yaw_length = 0.5 * (self._sole[0] + self._sole[1])
         self.com_state_input = self.DeclareVectorInputPort("com_state", 4)
@@ -216,7 +223,7 @@ class CommandedGaitTransition(LeafSystem):
             rx, ry = realigned_reference(pivot, su, sw, self._r)  # eq. (11) realigned
             g2 = g._replace(stage=WALKING, ref_x=rx, ref_y=ry)
             zx, zy = self.desired_zmp_input.Eval(context).tolist()
-            if inside_edges(rotated_sole_edges(*pivot, *self._sole), zx, zy):
+            if inside_edges(rotated_sole_edges(*pivot, *self._sole), zx, zy) and self._capture_over(pivot, context):
                 kick = g.foot_pose(k)
                 g2 = self._with_step(g2._replace(phase=SINGLE, kick0_x=kick.x, kick0_y=kick.y,
                                                  kick0_yaw=kick.yaw, liftoff_t=t), plan)
@@ -236,6 +243,15 @@ class CommandedGaitTransition(LeafSystem):
             return _STAY
         g2 = g._replace(ref_x=h.x, ref_y=h.y)
         return _STAY if g2 == g else ("plan", g2)
+
+    def _capture_over(self, pivot, context) -> bool:
+        """With ``liftoff_capture_margin_m`` >= 0: is the COM's capture point within that margin of the pivot
+        sole across the pivot's heading (the weight moved onto the pivot)?  Always True when it is negative."""
+        if self._capture_margin < 0.0:
+            return True
+        x, y, vx, vy = self.com_state_input.Eval(context).tolist()
+        w = to_heading(pivot, x + vx / self._omega, y + vy / self._omega)[1]
+        return abs(w) <= self._sole[2] + self._capture_margin
 
     def _with_step(self, g: GaitState, plan) -> GaitState:
         """``g`` with the planned landing pose (its yaw continuous from the lift-off yaw) and s."""
