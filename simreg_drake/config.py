@@ -552,15 +552,25 @@ def load_config_text(text: str, source: str = "<string>", defaults: WalkConfig |
     if isinstance(data.get("walk_anywhere"), dict):
         _check_keys(data["walk_anywhere"], WalkAnywhereConfig, source, prefix="walk_anywhere.")
     fields = {f.name: f for f in dataclasses.fields(WalkConfig)}
+    expected = {int: "an integer", float: "a number", str: "a string", bool: "true or false",
+                FullBodyConfig: f"a mapping of {sorted(FullBodyConfig.__dataclass_fields__)}",
+                WalkAnywhereConfig: f"a mapping of {sorted(WalkAnywhereConfig.__dataclass_fields__)}"}
     for key, value in data.items():
-        # Load field by field so a wrong type names its field.
+        # Load field by field so a wrong type names its field (a sub-config's field by its dotted name).
+        schema = fields[key].type
+        if schema in (FullBodyConfig, WalkAnywhereConfig) and isinstance(value, dict):
+            sub = {f.name: f for f in dataclasses.fields(schema)}
+            for k, v in value.items():
+                try:
+                    yaml_load_typed(schema=schema, data=yaml.safe_dump({k: v}))
+                except Exception:
+                    raise ConfigError(f"{key}.{k}: must be {expected.get(sub[k].type, 'a list of numbers')}, "
+                                      f"got {v!r}") from None
+            continue
         try:
             yaml_load_typed(schema=WalkConfig, data=yaml.safe_dump({key: value}))
         except Exception:
-            expected = {int: "an integer", float: "a number", str: "a string", bool: "true or false",
-                        FullBodyConfig: f"a mapping of {sorted(FullBodyConfig.__dataclass_fields__)}"}.get(
-                fields[key].type, "a list of numbers")
-            raise ConfigError(f"{key}: must be {expected}, got {value!r}") from None
+            raise ConfigError(f"{key}: must be {expected.get(schema, 'a list of numbers')}, got {value!r}") from None
     cfg = yaml_load_typed(schema=WalkConfig, data=text, defaults=base)
     return cfg.validate()
 

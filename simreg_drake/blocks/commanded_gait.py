@@ -147,7 +147,7 @@ class CommandedGaitTransition(LeafSystem):
             prerequisites_of_calc=xd | feet | inputs | {self.time_ticket()})
         self.gait_state_output = self.DeclareStateOutputPort("gait_state", self._state_index)
         self.reference_com_output = self.DeclareVectorOutputPort(
-            "reference_com", 2, self._calc_reference_com, prerequisites_of_calc=xd | feet)
+            "reference_com", 2, self._calc_reference_com, prerequisites_of_calc=xd | feet | {self.time_ticket()})
         self.support_output = self.DeclareStateOutputPort("support", self._support_index)
         self.touchdown_output = self.DeclareVectorOutputPort(
             "touchdown", 1, self._calc_touchdown, prerequisites_of_calc={self.transition_cache.ticket()})

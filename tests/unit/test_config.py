@@ -6,8 +6,9 @@ import os
 
 import pytest
 
-from simreg_drake.config import (FullBodyConfig, WalkConfig, did_you_mean, dump_config, load_config,
-                                 load_config_text)
+from simreg_drake.config import (FullBodyConfig, WalkAnywhereConfig, WalkConfig, did_you_mean, dump_config,
+                                 load_config, load_config_text)
+from simreg_drake.core.command import StepLimits
 from simreg_drake.core.foot_location import FootLocationParams
 from simreg_drake.core.polygon import Sole
 from simreg_drake.core.stepping import AdaptiveStepping, StepBounds
@@ -246,3 +247,121 @@ def test_did_you_mean():
     """did_you_mean names the nearest choice, or nothing when none is near."""
     assert "'stride_m'" in did_you_mean("stride_mm", ["stride_m", "steps"])
     assert did_you_mean("zzzz", ["stride_m", "steps"]) == ""
+
+
+# ----------------------------------------------------------------------------
+# walk_anywhere (docs/walk_anywhere.md)
+
+
+def _wa(**fields):
+    return WalkConfig(walk_anywhere=WalkAnywhereConfig(**fields))
+
+
+def test_walk_anywhere_defaults_are_inactive(default_config):
+    """walk_anywhere is off by default, with the prototype's constants."""
+    w = default_config.walk_anywhere
+    assert w == WalkAnywhereConfig()
+    assert (w.enabled, w.max_yaw_deg, w.clearance_m, w.target_beyond, w.iota_deadband_m2, w.replan_before_theta) \
+        == (False, 30.0, 0.002, 0.05, 1e-6, 0.5)
+
+
+def test_walk_anywhere_round_trips_through_yaml():
+    """dump_config writes walk_anywhere as a mapping; load_config_text reads it back to the same config."""
+    cfg = _wa(enabled=True, max_yaw_deg=20.0, clearance_m=0.004, target_beyond=0.1, iota_deadband_m2=2e-6,
+              replan_before_theta=0.4).validate()
+    text = dump_config(cfg)
+    assert "walk_anywhere:" in text and "max_yaw_deg: 20.0" in text
+    assert load_config_text(text) == cfg
+    assert load_config_text(text).walk_anywhere == cfg.walk_anywhere
+    partial = load_config_text("walk_anywhere:\n  enabled: true\n  max_yaw_deg: 25\n")
+    assert partial.walk_anywhere == WalkAnywhereConfig(enabled=True, max_yaw_deg=25.0)
+    assert load_config_text(dump_config(WalkConfig().validate())).walk_anywhere == WalkAnywhereConfig()
+
+
+@pytest.mark.parametrize("fields, field", [
+    (dict(max_yaw_deg=0.0), "max_yaw_deg"),
+    (dict(max_yaw_deg=50.0), "max_yaw_deg"),
+    (dict(max_yaw_deg=math.nan), "max_yaw_deg"),
+    (dict(target_beyond=-1.0), "target_beyond"),
+    (dict(target_beyond=0.6), "target_beyond"),
+    (dict(enabled="yes"), "enabled"),
+    (dict(enabled=1), "enabled"),
+    (dict(clearance_m=-0.001), "clearance_m"),
+    (dict(iota_deadband_m2=1.0), "iota_deadband_m2"),
+    (dict(replan_before_theta=1.5), "replan_before_theta"),
+])
+def test_bad_walk_anywhere_field_is_refused_naming_it(fields, field):
+    """validate() raises ConfigError whose message starts with walk_anywhere.<field>."""
+    with pytest.raises(ConfigError, match=f"^walk_anywhere[.]{field}"):
+        _wa(**fields).validate()
+
+
+def test_walk_anywhere_range_ends():
+    """max_yaw_deg in (0, 45] (45 accepted), target_beyond in [0, 0.5] (both ends accepted); the range is named."""
+    assert _wa(max_yaw_deg=45.0).validate().walk_anywhere.max_yaw_deg == 45.0
+    assert _wa(target_beyond=0.0).validate() and _wa(target_beyond=0.5).validate()
+    with pytest.raises(ConfigError, match=r"\(0, 45\]"):
+        _wa(max_yaw_deg=0.0).validate()
+    with pytest.raises(ConfigError, match="^walk_anywhere: must be a mapping"):
+        WalkConfig(walk_anywhere={"enabled": True}).validate()
+
+
+@pytest.mark.parametrize("text, field", [
+    ("walk_anywhere:\n  max_yaw_deg: 0\n", "max_yaw_deg"),
+    ("walk_anywhere:\n  max_yaw_deg: 50\n", "max_yaw_deg"),
+    ("walk_anywhere:\n  target_beyond: -1\n", "target_beyond"),
+    ("walk_anywhere:\n  replan_before_theta: 2\n", "replan_before_theta"),
+])
+def test_bad_walk_anywhere_yaml_value_names_the_field(text, field):
+    """A walk_anywhere value out of range in YAML raises ConfigError starting with walk_anywhere.<field>."""
+    with pytest.raises(ConfigError, match=f"^walk_anywhere[.]{field}"):
+        load_config_text(text)
+
+
+def test_walk_anywhere_yaml_wrong_type_is_refused():
+    """A wrongly typed walk_anywhere value in YAML is refused, the message starting with walk_anywhere."""
+    for text in ('walk_anywhere:\n  enabled: "yes"\n', "walk_anywhere: 3\n"):
+        with pytest.raises(ConfigError, match="^walk_anywhere"):
+            load_config_text(text)
+
+
+@pytest.mark.parametrize("text", ["walk_anywhere: 3\n", "walk_anywhere: [1, 2]\n"])
+def test_walk_anywhere_yaml_wrong_type_says_a_mapping(text):
+    """A walk_anywhere that is not a mapping says 'must be a mapping of [...]' (as full_body does)."""
+    with pytest.raises(ConfigError) as e:
+        load_config_text(text)
+    assert "list of numbers" not in str(e.value)
+    assert str(e.value).startswith("walk_anywhere: must be a mapping of")
+
+
+def test_walk_anywhere_yaml_enabled_yes_names_the_field():
+    """YAML walk_anywhere.enabled "yes" (a string) names walk_anywhere.enabled."""
+    with pytest.raises(ConfigError, match="^walk_anywhere[.]enabled"):
+        load_config_text('walk_anywhere:\n  enabled: "yes"\n')
+
+
+@pytest.mark.parametrize("text, token", [
+    ("walk_anywhere:\n  max_yaw: 20\n", "walk_anywhere.max_yaw"),
+    ("walk_anywhere:\n  max_yaw: 20\n", "'max_yaw_deg'"),
+    ("walk_anywhere:\n  enable: true\n", "walk_anywhere.enable"),
+])
+def test_unknown_walk_anywhere_key_is_refused(text, token):
+    """An unknown key under walk_anywhere is refused, named with its prefix and the nearest accepted field."""
+    with pytest.raises(ConfigError, match="^config <string>: unknown field") as e:
+        load_config_text(text)
+    assert token in str(e.value)
+
+
+@pytest.mark.parametrize("max_yaw_deg", [30.0, 20.0, 45.0])
+def test_step_limits_follow_the_walk_and_walk_anywhere(max_yaw_deg):
+    """step_limits(): StepLimits.for_walk(stride, foot_y) with max_yaw_rad = radians(max_yaw_deg) and the clearance."""
+    cfg = WalkConfig(stride_m=0.2, foot_y_m=0.05,
+                     walk_anywhere=WalkAnywhereConfig(max_yaw_deg=max_yaw_deg, clearance_m=0.003)).validate()
+    limits = cfg.step_limits()
+    assert isinstance(limits, StepLimits)
+    assert limits.max_yaw_rad == math.radians(max_yaw_deg)
+    walk = StepLimits.for_walk(0.2, 0.05)
+    for field in ("max_forward_m", "max_backward_m", "max_sideways_m", "max_stride_change_m", "stance_width_m"):
+        assert getattr(limits, field) == getattr(walk, field), field
+    assert (limits.max_forward_m, limits.max_backward_m, limits.stance_width_m) == (0.2, 0.1, 0.1)
+    assert limits.clearance_m == 0.003

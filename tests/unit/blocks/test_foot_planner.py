@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 from simreg_drake.blocks.foot_planner import FootPlanner
 from simreg_drake.config import WalkConfig
 from simreg_drake.core.foot_location import iota
+from simreg_drake.core.command import WalkCommand, plan_step
 from simreg_drake.core.gait import (DOUBLE, GAIT_STATE_SIZE, LEFT, RIGHT, SETTLED, SINGLE, STOPPING, WALKING,
                                     GaitState)
 from tests.helpers.systems import feedthrough, fix, ports, simulate_open_loop
@@ -56,18 +57,27 @@ def plan(g, com=(0, 0, 0, 0), zs=(0, 0), zd=(0, 0), feet=FEET0, planner=PLANNER)
     return y1
 
 
+def yaw_targets(g, planner=PLANNER):
+    ctx = planner.CreateDefaultContext()
+    fix(planner, ctx, gait_state=list(g))  # the yaw targets read the gait state only
+    return planner.foot_yaw_targets_output.Eval(ctx).copy()
+
+
 def _eq8(y_prime, y_bar, a, sign):
     d = y_prime - y_bar
     return y_bar + 0.5 * (d + sign * math.sqrt(d * d + a))
 
 
 def test_planner_ports_and_feedthrough():
-    """FootPlanner: five inputs (gait_state GAIT_STATE_SIZE) -> foot_targets(4), with feedthrough from every input."""
+    """FootPlanner: five inputs (gait_state GAIT_STATE_SIZE) -> foot_targets(4) with feedthrough from every input,
+    foot_yaw_targets(2) from the gait state only."""
     for planner in (PLANNER, ADAPTIVE_PLANNER):
         assert ports(planner) == (
             [("com_state", 4), ("simulated_zmp", 2), ("desired_zmp", 2), ("gait_state", GAIT_STATE_SIZE),
-             ("filtered_foot_positions", 4)], [("foot_targets", 4)])
-        assert all(feedthrough(planner).values())
+             ("filtered_foot_positions", 4)], [("foot_targets", 4), ("foot_yaw_targets", 2)])
+        for (i, o), v in feedthrough(planner).items():
+            assert v == (o == "foot_targets" or i == "gait_state"), (i, o)
+        assert planner.foot_yaw_targets_output is planner.GetOutputPort("foot_yaw_targets")
 
 
 def test_planner_double_support_holds_standing_feet():
@@ -214,3 +224,117 @@ def test_planner_kicking_foot_never_across_inner_boundary(case):
 def test_planner_output_finite(case):
     """Finite inputs (|x| <= 1e3 m) give finite foot targets."""
     assert np.all(np.isfinite(_plan_fast(*case)))
+
+
+# ----------------------------------------------------------------------------
+# Walk-anywhere: the yaw targets and eq. (6)-(8) realigned around the planned landing (rule 4)
+
+WA_CFG = WalkConfig().validate()
+LIMITS = WA_CFG.step_limits()
+# As add_walking_controller builds it for a commanded walk (no adaptive stepping).
+WA_PLANNER = FootPlanner(WA_CFG.foot_location, land_on_circle=WA_CFG.land_on_circle, adaptive=None,
+                         stride_m=WA_CFG.stride_m, lead_s=2.0 * WA_CFG.filter_tau_s, sole=WA_CFG.sole,
+                         target_beyond=WA_CFG.walk_anywhere.target_beyond,
+                         iota_deadband_m2=WA_CFG.walk_anywhere.iota_deadband_m2)
+
+
+def _rot(yaw):
+    c, s = math.cos(yaw), math.sin(yaw)
+    return np.array([[c, -s], [s, c]])
+
+
+def commanded_swing(pivot=LEFT, pivot_pose=(0.0, FY, 0.0), kick0=(0.0, -FY, 0.0), landing=(0.1, -FY, 0.0),
+                    kicking_yaw=None) -> GaitState:
+    """A commanded single support: the pivot standing at its pose, the kicking foot from kick0 to the landing."""
+    kick = kick0 if kicking_yaw is None else (kick0[0], kick0[1], kicking_yaw)
+    left, right = (pivot_pose, kick) if pivot == LEFT else (kick, pivot_pose)
+    return gait(phase=SINGLE, pivot=pivot, left=left[:2], right=right[:2], kick0=kick0[:2])._replace(
+        commanded=1.0, left_yaw=left[2], right_yaw=right[2], kick0_yaw=kick0[2], landing_x=landing[0],
+        landing_y=landing[1], landing_yaw=landing[2])
+
+
+def test_planner_yaw_targets_are_the_standing_yaws_and_the_landing_yaw():
+    """foot_yaw_targets: both standing yaws in double support; the kicking foot's landing yaw in a swing."""
+    double = gait()._replace(commanded=1.0, left_yaw=0.3, right_yaw=-0.2, landing_yaw=0.9)
+    np.testing.assert_array_equal(yaw_targets(double), [0.3, -0.2])
+    right_swing = double._replace(phase=SINGLE, pivot=float(LEFT))
+    np.testing.assert_array_equal(yaw_targets(right_swing), [0.3, 0.9])
+    left_swing = double._replace(phase=SINGLE, pivot=float(RIGHT))
+    np.testing.assert_array_equal(yaw_targets(left_swing, WA_PLANNER), [0.9, -0.2])
+    np.testing.assert_array_equal(yaw_targets(single_right_swing()), [0.0, 0.0])  # the paper's walk: 0
+
+
+def test_planner_commanded_iota_zero_aims_beyond_the_planned_landing():
+    """iota = 0 on both axes: the kicking foot's target is the plan's landing, target_beyond of the step beyond."""
+    pivot = (0.0, FY, 0.0)
+    plan_ = plan_step(pivot, (0.0, -FY, 0.0), False, WalkCommand.goal(1.0, 0.0, 0.0), 0.0, LIMITS, WA_CFG.sole)
+    landing = plan_.landing_pose(pivot)
+    g = commanded_swing(landing=tuple(landing))
+    same = (0.02, 0.0)
+    out = plan(g, com=(*same, 0.0, 0.0), zs=same, zd=same, feet=[0.0, FY, 0.07, -0.03], planner=WA_PLANNER)
+    beyond = WA_CFG.walk_anywhere.target_beyond
+    expected_x = landing.x + beyond * (landing.x - 0.0)  # along p_K0 -> landing, p_K0 = (0, -FY)
+    np.testing.assert_allclose(out, [0.0, FY, expected_x, -FY], rtol=0, atol=1e-15)
+    assert landing.x == pytest.approx(0.1, abs=1e-15) and expected_x == pytest.approx(0.105, abs=1e-15)
+    further = FootPlanner(WA_CFG.foot_location, sole=WA_CFG.sole, target_beyond=0.2)
+    np.testing.assert_allclose(plan(g, com=(*same, 0, 0), zs=same, zd=same, planner=further)[2:],
+                               [0.12, -FY], atol=1e-15)
+
+
+@pytest.mark.parametrize("pivot_side", [LEFT, RIGHT])
+def test_planner_commanded_target_turns_with_the_pivot(pivot_side):
+    """A turned pivot: target = p_S + R(yaw_S) (u_L + b (u_L - u_K0), w_L + b (w_L - w_K0)) by hand."""
+    psi, b = 0.5, WA_CFG.walk_anywhere.target_beyond
+    side = -1.0 if pivot_side == LEFT else 1.0  # the kicking foot's side of the pivot
+    p = np.array([0.2, 0.1])
+    kick0_rel, landing_rel = (0.02, side * 0.09, 0.1 * side), (0.12, side * 0.095, -0.2 * side)
+
+    def world(rel):
+        return (*(p + _rot(psi) @ rel[:2]), psi + rel[2])
+    g = commanded_swing(pivot=pivot_side, pivot_pose=(*p, psi), kick0=world(kick0_rel), landing=world(landing_rel))
+    com = (*(p + _rot(psi) @ [0.03, 0.0]), 0.2, 0.1)
+    out = plan(g, com=com, zs=com[:2], zd=com[:2], planner=WA_PLANNER)
+    aim = np.array([landing_rel[0] + b * (landing_rel[0] - kick0_rel[0]),
+                    landing_rel[1] + b * (landing_rel[1] - kick0_rel[1])])
+    k = 1 - pivot_side
+    np.testing.assert_allclose(out[2 * k:2 * k + 2], p + _rot(psi) @ aim, rtol=0, atol=1e-14)
+    np.testing.assert_array_equal(out[2 * pivot_side:2 * pivot_side + 2], p)
+
+
+def test_planner_commanded_held_target_put_on_the_grown_inner_boundary():
+    """Eq. (8)'s y-bar grows with the sole's yaw: an aimed target inside it is put on it (right foot kicking)."""
+    toe, heel, half = WA_CFG.sole
+    landing_yaw = -0.4
+    g = commanded_swing(landing=(0.05, FY - 0.075, landing_yaw))
+    same = (0.02, 0.0)
+    out = plan(g, com=(*same, 0, 0), zs=same, zd=same, planner=WA_PLANNER)
+    # disjoint_lateral_offset for side -1: half (1 + |cos yaw|) + max(sin(yaw) toe, -sin(yaw) heel).
+    s = math.sin(landing_yaw)
+    grown = half * (1.0 + abs(math.cos(landing_yaw))) + max(s * toe, -s * heel) - 2.0 * half
+    offset = WA_CFG.inner_boundary_offset_m + grown
+    aim_w = -0.075 + WA_CFG.walk_anywhere.target_beyond * (-0.075 + 2 * FY)
+    assert -aim_w < offset  # the aimed point is inside the grown boundary
+    np.testing.assert_allclose(out[2:], [0.05 + 0.05 * 0.05, FY - offset], rtol=0, atol=1e-15)
+
+
+def test_planner_commanded_iota_dead_band():
+    """iota within iota_deadband_m2 below 0 counts as 0 (held at the aim); beyond it eq. (6) in the pivot frame."""
+    g = commanded_swing()
+    com = (0.05, FY, 0.0, 0.0)
+    tiny = plan(g, com=com, zs=(0.0501, FY), zd=(0.0499, FY), planner=WA_PLANNER)  # iota_x = -1e-8
+    np.testing.assert_allclose(tiny[2:], [0.105, -FY], atol=1e-15)
+    no_band = FootPlanner(WA_CFG.foot_location, sole=WA_CFG.sole, iota_deadband_m2=0.0)
+    strict = plan(g, com=com, zs=(0.0501, FY), zd=(0.0499, FY), planner=no_band)
+    assert strict[2] == pytest.approx(WA_CFG.lambda_x * 0.0501, rel=1e-12)  # eq. (6), x_S = 0
+    big = plan(g, com=com, zs=(0.06, FY), zd=(0.04, FY), planner=WA_PLANNER)  # iota_x = -1e-4
+    assert big[2] == pytest.approx(WA_CFG.lambda_x * 0.06, rel=1e-12)
+
+
+def test_planner_commanded_short_simulation_targets_are_constant_at_rest():
+    """Simulated 20 ms with a commanded swing and iota = 0, the target stays on the aimed landing every tick."""
+    out = simulate_open_loop(WA_PLANNER, {
+        "com_state": [0.02, 0.0, 0.0, 0.0], "simulated_zmp": [0.02, 0.0], "desired_zmp": [0.02, 0.0],
+        "gait_state": list(commanded_swing()), "filtered_foot_positions": FEET0}, 0.02)
+    t, targets = out["foot_targets"]
+    np.testing.assert_allclose(targets, [[0.0, FY, 0.105, -FY]] * len(t), atol=1e-15)
+    np.testing.assert_array_equal(out["foot_yaw_targets"][1], [[0.0, 0.0]] * len(t))

@@ -6,7 +6,7 @@ from pydrake.systems.analysis import Simulator
 
 from simreg_drake.blocks.simulated_regulator import SimulatedRegulator, placed_gains
 from simreg_drake.config import WalkConfig
-from simreg_drake.core.regulator import regulator_gains
+from simreg_drake.core.regulator import realigned_zmp_rate, regulator_gains
 from simreg_drake.errors import ConfigError
 from tests.helpers.systems import check_pure_and_side_by_side, feedthrough, fix, ports, update_once
 
@@ -33,9 +33,10 @@ def _context(reg=REG, com=(0.05, 0.01, 0.2, -0.1), ref=(0.27, FY), des=(0.01, 0.
 
 
 def test_regulator_ports():
-    """Regulator: com_state(4), reference_com(2), desired_zmp(2), touchdown(1), zmp_reset(2) -> simulated_zmp(2)."""
+    """Regulator: com_state(4), reference_com(2), desired_zmp(2), touchdown(1), zmp_reset(2), heading(1)
+    -> simulated_zmp(2)."""
     assert ports(REG) == ([("com_state", 4), ("reference_com", 2), ("desired_zmp", 2), ("touchdown", 1),
-                           ("zmp_reset", 2)], [("simulated_zmp", 2)])
+                           ("zmp_reset", 2), ("heading", 1)], [("simulated_zmp", 2)])
 
 
 def test_regulator_gains_are_the_placed_ones():
@@ -109,3 +110,45 @@ def test_regulator_simulation_converges_geometrically():
 def test_regulator_two_contexts_side_by_side():
     """Two contexts advanced alternately end as each alone; Eval and the update's evaluation change nothing."""
     check_pure_and_side_by_side(REG, lambda: _context(), lambda: _context(ref=(0.1, -FY), zmp_sim=(0.0, 0.0)), 0.02)
+
+
+
+# ----------------------------------------------------------------------------
+# Walk-anywhere: the optional heading input (rule 7)
+
+def test_regulator_heading_zero_is_the_unconnected_update():
+    """heading fixed to 0: the update equals the unconnected one (the world's axes), bit for bit."""
+    plain, headed = _context(), _context()
+    fix(REG, headed, heading=[0.0])
+    assert REG.heading_input.HasValue(headed) and not REG.heading_input.HasValue(plain)
+    np.testing.assert_array_equal(update_once(REG, headed), update_once(REG, plain))
+
+
+@pytest.mark.parametrize("psi", [0.3, -1.2, 0.5 * np.pi, 3.0])
+def test_regulator_heading_update_is_the_realigned_euler_step(psi):
+    """heading psi: the update is x~_Z + T realigned_zmp_rate(k_x, k_y, psi, ...), and differs from the world's."""
+    com, ref, zs = (0.05, 0.01, 0.2, -0.1), (0.27, FY), (0.02, -0.01)
+    ctx = _context(com=com, ref=ref, zmp_sim=zs)
+    fix(REG, ctx, heading=[psi])
+    rate = realigned_zmp_rate(tuple(REG.gains_x), tuple(REG.gains_y), psi, com, ref, zs)
+    expected = [zs[0] + T * rate[0], zs[1] + T * rate[1]]
+    new = update_once(REG, ctx)
+    np.testing.assert_allclose(new, expected, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(REG.simulated_zmp_output.Eval(ctx), expected, rtol=0, atol=1e-15)
+    assert np.max(np.abs(new - update_once(REG, _context(com=com, ref=ref, zmp_sim=zs)))) > 1e-6
+
+
+def test_regulator_heading_touchdown_still_resets():
+    """With heading connected a touchdown still resets the simulated ZMP to the desired ZMP."""
+    ctx = _context(des=(0.355, -0.03), touchdown=1.0)
+    fix(REG, ctx, heading=[0.7])
+    np.testing.assert_array_equal(update_once(REG, ctx), [0.355, -0.03])
+
+
+def test_regulator_heading_two_contexts_side_by_side():
+    """Two headed contexts advanced alternately end as each alone, and differ by their heading."""
+    def headed(psi):
+        ctx = _context()
+        fix(REG, ctx, heading=[psi])
+        return ctx
+    check_pure_and_side_by_side(REG, lambda: headed(0.0), lambda: headed(1.0), 0.02)

@@ -40,10 +40,12 @@ def feet_out(g, feet, swing=SWING):
 
 
 def test_swing_ports_and_feedthrough():
-    """SwingFootTrajectory: gait_state, filtered_foot_positions(4) -> foot_positions(6), both feed through."""
-    assert ports(SWING) == ([("gait_state", GAIT_STATE_SIZE), ("filtered_foot_positions", 4)],
-                            [("foot_positions", 6)])
-    assert all(feedthrough(SWING).values())
+    """SwingFootTrajectory: gait_state, filtered_foot_positions(4), filtered_foot_yaws(2) -> foot_positions(6)
+    from all three, foot_yaws(2) from the gait state and the yaws."""
+    assert ports(SWING) == ([("gait_state", GAIT_STATE_SIZE), ("filtered_foot_positions", 4),
+                             ("filtered_foot_yaws", 2)], [("foot_positions", 6), ("foot_yaws", 2)])
+    for (i, o), v in feedthrough(SWING).items():
+        assert v == (o == "foot_positions" or i != "filtered_foot_positions"), (i, o)
 
 
 def test_swing_apex_half_way():
@@ -135,3 +137,96 @@ def test_swing_system_height_within_zero_and_h(case):
 def test_swing_output_finite(case):
     """Finite inputs (|x| <= 1e3 m) give finite foot positions."""
     assert np.all(np.isfinite(_swing_fast(*case)))
+
+
+# ----------------------------------------------------------------------------
+# Walk-anywhere: theta by pose_swing_progress, the soles' yaws
+
+YAW_LENGTH = 0.5 * (CFG.sole_toe_m + CFG.sole_heel_m)
+WA_SWING = SwingFootTrajectory(H, "ellipse", yaw_length_m=YAW_LENGTH)
+KICK0 = (0.0, -FY, 0.1)
+LANDING = (0.12, -FY - 0.01, 0.4)
+
+
+def commanded_right_swing(kick0=KICK0, landing=LANDING, left_yaw=0.25) -> GaitState:
+    return single_right_swing()._replace(
+        commanded=1.0, left_yaw=left_yaw, right_yaw=kick0[2], kick0_yaw=kick0[2], landing_x=landing[0],
+        landing_y=landing[1], landing_yaw=landing[2], radius=0.0)
+
+
+def swing_out(g, feet, yaws=None, swing=WA_SWING):
+    """(foot_positions, foot_yaws); ``yaws`` None leaves filtered_foot_yaws unconnected."""
+    ctx = swing.CreateDefaultContext()
+    fix(swing, ctx, gait_state=list(g), filtered_foot_positions=feet)
+    if yaws is not None:
+        fix(swing, ctx, filtered_foot_yaws=yaws)
+    return swing.foot_positions_output.Eval(ctx).copy(), swing.foot_yaws_output.Eval(ctx).copy()
+
+
+def _between(theta):
+    """The pose a fraction theta of the way from KICK0 to LANDING (position and yaw)."""
+    return [a + theta * (b - a) for a, b in zip(KICK0, LANDING)]
+
+
+@pytest.mark.parametrize("theta", [0.5, 0.25, 0.9])
+def test_swing_commanded_theta_by_pose_progress(theta):
+    """Commanded: the filtered pose theta of the way from kick0 to the landing pose gives eq. (9) at theta."""
+    x, y, yaw = _between(theta)
+    out, yaws = swing_out(commanded_right_swing(), [0.01, FY, x, y], [0.25, yaw])
+    np.testing.assert_allclose(out, [0.0, FY, 0.0, x, y, 2 * H * math.sqrt(theta * (1 - theta))], rtol=1e-12,
+                               atol=1e-15)
+    np.testing.assert_allclose(yaws, [0.25, yaw], atol=1e-15)  # the standing yaw, the kicking foot's filtered one
+    if theta == 0.5:
+        assert out[5] == pytest.approx(H, rel=1e-12)
+
+
+def test_swing_commanded_turn_in_place_progresses_by_the_yaw():
+    """A turn in place (landing = lift-off point): theta = L |dyaw| / (L |dyaw_landing|)."""
+    g = commanded_right_swing(kick0=(0.0, -FY, 0.0), landing=(0.0, -FY, 0.4))
+    out, yaws = swing_out(g, [0.0, FY, 0.0, -FY], [0.25, 0.1])
+    assert out[5] == pytest.approx(2 * H * math.sqrt(0.25 * 0.75), rel=1e-12)
+    np.testing.assert_allclose(yaws, [0.25, 0.1])
+    # The paper's theta would be 0 here (no distance): the yaw counts only when commanded.
+    paper, _ = swing_out(g._replace(commanded=0.0, radius=0.3), [0.0, FY, 0.0, -FY], [0.25, 0.1])
+    assert paper[5] == 0.0
+
+
+def test_swing_commanded_unconnected_yaws_fall_back_to_kick0_yaw():
+    """filtered_foot_yaws unconnected: the kicking yaw is kick0_yaw (theta of the position only), foot_yaws too."""
+    x, y, _ = _between(0.5)
+    out, yaws = swing_out(commanded_right_swing(), [0.0, FY, x, y])
+    np.testing.assert_array_equal(yaws, [0.25, KICK0[2]])
+    d = math.sqrt((x - KICK0[0]) ** 2 + (y - KICK0[1]) ** 2)
+    full = math.sqrt((LANDING[0] - KICK0[0]) ** 2 + (LANDING[1] - KICK0[1]) ** 2
+                     + (YAW_LENGTH * (LANDING[2] - KICK0[2])) ** 2)
+    theta = d / full
+    assert out[5] == pytest.approx(2 * H * math.sqrt(theta * (1 - theta)), rel=1e-12)
+    assert theta < 0.5
+
+
+def test_swing_foot_yaws_in_double_support_and_the_left_swing():
+    """foot_yaws: both standing yaws in double support (the filtered ones ignored); a left swing's filtered yaw."""
+    g = commanded_right_swing()._replace(phase=DOUBLE, right_yaw=-0.3)
+    _, yaws = swing_out(g, [0.0, FY, 0.0, -FY], [1.0, 2.0])
+    np.testing.assert_array_equal(yaws, [0.25, -0.3])
+    left = g._replace(phase=SINGLE, pivot=float(RIGHT))
+    _, yaws = swing_out(left, [0.0, FY, 0.0, -FY], [1.0, 2.0])
+    np.testing.assert_array_equal(yaws, [1.0, -0.3])
+    _, yaws = swing_out(single_right_swing(), [0.0, FY, 0.1, -FY], swing=SWING)  # the paper's walk
+    np.testing.assert_array_equal(yaws, [0.0, 0.0])
+
+
+def test_swing_commanded_short_simulation_follows_the_pose():
+    """Simulated across the swing (0.1 s, pose and yaw ramped), the height is eq. (9) of the pose progress."""
+    start = [0.0, FY, KICK0[0], KICK0[1]]
+    end = [0.0, FY, LANDING[0], LANDING[1]]
+    out = simulate_open_loop(SwingFootTrajectory(H, yaw_length_m=YAW_LENGTH), {
+        "gait_state": list(commanded_right_swing()),
+        "filtered_foot_positions": ([0.0, 0.1], [start, end]),
+        "filtered_foot_yaws": ([0.0, 0.1], [[0.25, KICK0[2]], [0.25, LANDING[2]]])}, 0.1)
+    t, feet = out["foot_positions"]
+    theta = np.clip(t / 0.1, 0.0, 1.0)
+    np.testing.assert_allclose(feet[:, 5], 2 * H * np.sqrt(theta * (1 - theta)), atol=1e-9)
+    _, yaws = out["foot_yaws"]
+    np.testing.assert_allclose(yaws[:, 1], KICK0[2] + theta * (LANDING[2] - KICK0[2]), atol=1e-12)
+    np.testing.assert_array_equal(yaws[:, 0], 0.25)

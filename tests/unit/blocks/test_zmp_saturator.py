@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 from simreg_drake.blocks.zmp_saturator import ZmpSaturator
 from simreg_drake.config import WalkConfig
 from simreg_drake.core.gait import SUPPORT_SIZE, Support, support_region
-from simreg_drake.core.polygon import Sole, point_in_polygon
+from simreg_drake.core.polygon import Sole, convex_hull, point_in_polygon
 from tests.helpers.geometry import assert_nearest_point
 from tests.helpers.systems import feedthrough, fix, ports, simulate_open_loop
 
@@ -131,3 +131,54 @@ def test_saturator_output_finite(feet, down, qx, qy):
     SAT.support_input.FixValue(SAT_CTX, np.array(Support(*feet, *down)))
     SAT.simulated_zmp_input.FixValue(SAT_CTX, np.array([qx, qy]))
     assert np.all(np.isfinite(SAT.desired_zmp_output.Eval(SAT_CTX)))
+
+
+# ----------------------------------------------------------------------------
+# Walk-anywhere: turned soles (Support's yaws)
+
+LEFT_TURNED = Support(0.0, FY, 0.0, -FY, 1.0, 0.0, left_yaw=np.pi / 2)  # the left toe points to +y
+
+
+@pytest.mark.parametrize("zmp, expected", [
+    ((0.05, FY), (SIDE, FY)),                       # inside the straight sole, beside the turned one
+    ((0.0, FY + 0.1), (0.0, FY + TOE)),             # beyond the turned toe (+y)
+    ((0.01, FY - 0.1), (0.01, FY - HEEL)),          # behind the turned heel (-y)
+    ((-0.1, FY + 0.1), (-SIDE, FY + TOE)),          # the front-left corner of the turned sole
+    ((0.1, FY - 0.06), (SIDE, FY - HEEL)),          # the rear-right corner
+])
+def test_saturator_projects_onto_a_sole_turned_a_quarter(zmp, expected):
+    """A sole turned by 90 deg: an outside simulated ZMP goes to the nearest point of the turned rectangle."""
+    np.testing.assert_allclose(_saturate(SAT, zmp, LEFT_TURNED), expected, rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("zmp", [(0.03, FY - 0.038), (0.0, FY + 0.05), (-0.034, FY)])
+def test_saturator_inside_a_turned_sole_unchanged(zmp):
+    """A point inside the turned sole (here outside the straight one but for the last) passes unchanged."""
+    np.testing.assert_array_equal(_saturate(SAT, zmp, LEFT_TURNED), zmp)
+
+
+def test_saturator_turned_region_is_the_turned_rectangle():
+    """region() of the turned support: x in [-side, side], y in [y - heel, y + toe]."""
+    region = SAT.region(LEFT_TURNED)
+    np.testing.assert_allclose(region.min(axis=0), [-SIDE, FY - HEEL], atol=1e-15)
+    np.testing.assert_allclose(region.max(axis=0), [SIDE, FY + TOE], atol=1e-15)
+    assert len(region) == 4
+
+
+def _corners_by_hand(x, y, yaw):
+    c, s = np.cos(yaw), np.sin(yaw)
+    return [(x + c * a - s * b, y + s * a + c * b)
+            for a, b in ((TOE, -SIDE), (TOE, SIDE), (-HEEL, SIDE), (-HEEL, -SIDE))]
+
+
+@FAST
+@given(st.floats(-np.pi, np.pi), st.floats(-np.pi, np.pi), grounded, st.floats(-0.4, 0.4), st.floats(-0.4, 0.4))
+def test_saturator_turned_soles_nearest_point_of_their_hull(left_yaw, right_yaw, down, qx, qy):
+    """Random yaws: the output is the nearest point of the hull of the grounded turned soles (corners by hand)."""
+    support = Support(0.0, FY + 0.02, 0.05, -FY - 0.02, *down, left_yaw=left_yaw, right_yaw=right_yaw)
+    corners = []
+    if down[0]:
+        corners += _corners_by_hand(0.0, FY + 0.02, left_yaw)
+    if down[1]:
+        corners += _corners_by_hand(0.05, -FY - 0.02, right_yaw)
+    assert_nearest_point(convex_hull(np.array(corners)), (qx, qy), _saturate(SAT, (qx, qy), support))

@@ -8,7 +8,7 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from simreg_drake.config import WalkConfig
-from simreg_drake.core.regulator import lip_zmp_model, regulator_gains, zmp_rate
+from simreg_drake.core.regulator import lip_zmp_model, realigned_zmp_rate, regulator_gains, zmp_rate
 
 FAST = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 CFG = WalkConfig().validate()
@@ -100,3 +100,60 @@ def test_zmp_rate_finite(v):
     """zmp_rate of finite arguments (|x| <= 1e3 m, gains <= 1e4) is finite."""
     k = np.array(v[0:3]) * 10.0
     assert math.isfinite(zmp_rate(k, v[3], v[4], v[5], v[6]))
+
+
+# ----------------------------------------------------------------------------
+# Walk-anywhere: eq. (5) realigned with the pivot's heading (rule 7)
+
+KX = tuple(float(v) for v in regulator_gains(OMEGA2, CFG.poles_x))
+KY = tuple(float(v) for v in regulator_gains(OMEGA2, CFG.poles_y))
+unit = st.floats(-1.0, 1.0)
+angle = st.floats(-math.pi, math.pi)
+
+
+def _rot(yaw, v):
+    c, s = math.cos(yaw), math.sin(yaw)
+    return c * v[0] - s * v[1], s * v[0] + c * v[1]
+
+
+@FAST
+@given(st.lists(unit, min_size=8, max_size=8))
+def test_realigned_zmp_rate_at_heading_zero_is_eq5_per_axis(v):
+    """Heading 0: realigned_zmp_rate equals zmp_rate with the x gains on x and the y gains on y, exactly."""
+    com, ref, zs = v[0:4], v[4:6], v[6:8]
+    rate = realigned_zmp_rate(KX, KY, 0.0, com, ref, zs)
+    assert rate == (zmp_rate(KX, ref[0], com[0], com[2], zs[0]), zmp_rate(KY, ref[1], com[1], com[3], zs[1]))
+
+
+def test_realigned_zmp_rate_at_a_quarter_turn_swaps_the_gains():
+    """Heading pi/2: the x gains act along world y, the y gains along world -x (by hand)."""
+    com, ref, zs = (0.05, 0.01, 0.2, -0.1), (0.27, 0.045), (0.02, -0.01)
+    rate = realigned_zmp_rate(KX, KY, 0.5 * math.pi, com, ref, zs)
+    np.testing.assert_allclose(rate, [zmp_rate(KY, ref[0], com[0], com[2], zs[0]),
+                                      zmp_rate(KX, ref[1], com[1], com[3], zs[1])], rtol=0, atol=1e-12)
+    assert CFG.poles_x != CFG.poles_y  # so the swap is visible
+    assert abs(rate[0] - zmp_rate(KX, ref[0], com[0], com[2], zs[0])) > 1e-3
+
+
+@FAST
+@given(st.lists(unit, min_size=8, max_size=8), angle, angle)
+def test_realigned_zmp_rate_is_rotation_equivariant(v, psi, heading):
+    """Rotating the COM state, reference and ZMP by psi about the origin and the heading by psi rotates the rate."""
+    com, ref, zs = v[0:4], v[4:6], v[6:8]
+    rate = realigned_zmp_rate(KX, KY, heading, com, ref, zs)
+    turned = realigned_zmp_rate(KX, KY, heading + psi, (*_rot(psi, com[0:2]), *_rot(psi, com[2:4])),
+                                _rot(psi, ref), _rot(psi, zs))
+    np.testing.assert_allclose(turned, _rot(psi, rate), rtol=0, atol=1e-12)
+    if heading == 0.0:
+        np.testing.assert_allclose(_rot(-psi, turned), realigned_zmp_rate(KX, KY, 0.0, com, ref, zs), atol=1e-12)
+
+
+@FAST
+@given(st.lists(unit, min_size=8, max_size=8), angle, angle)
+def test_realigned_zmp_rate_with_equal_poles_ignores_the_heading(v, a, b):
+    """poles_x == poles_y: eq. (5) is isotropic, so the rate does not depend on the heading."""
+    com, ref, zs = v[0:4], v[4:6], v[6:8]
+    np.testing.assert_allclose(realigned_zmp_rate(KX, KX, a, com, ref, zs),
+                               realigned_zmp_rate(KX, KX, b, com, ref, zs), rtol=0, atol=1e-12)
+    world = (zmp_rate(KX, ref[0], com[0], com[2], zs[0]), zmp_rate(KX, ref[1], com[1], com[3], zs[1]))
+    np.testing.assert_allclose(realigned_zmp_rate(KX, KX, a, com, ref, zs), world, rtol=0, atol=1e-12)

@@ -2,12 +2,17 @@
 
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import ConstantVectorSource, ZeroOrderHold
+from pydrake.systems.primitives import ConstantVectorSource, PassThrough, ZeroOrderHold
 
+from simreg_drake.blocks.commanded_gait import CommandedGaitTransition
 from simreg_drake.blocks.low_pass_filter import FootTargetFilter
-from simreg_drake.config import WalkConfig
+from simreg_drake.blocks.walk_command import CommandSchedule, GoalCommand
+from simreg_drake.config import WalkAnywhereConfig, WalkConfig
+from simreg_drake.core.command import TimedCommand, WalkCommand
 from simreg_drake.extensions.bounded_swing import BoundedFootTrajectory
-from simreg_drake.models.controller import LOGGED_PORTS, add_walking_controller, controller_outputs, initialize_feet
+from simreg_drake.models.controller import (COMMANDED_LOGGED_PORTS, LOGGED_PORTS, add_walking_controller,
+                                            command_source, commanded_config, connect_walk_command,
+                                            controller_outputs, initialize_feet, logged_ports)
 from simreg_drake.models.mighty_dynamic import mighty_dynamic_walk_config
 from simreg_drake.sim.diagram import WalkingDiagram
 
@@ -96,3 +101,97 @@ def test_initialize_feet_puts_hold_and_filter_on_the_initial_feet():
     hold, filt = systems["foot_target_hold"], systems["foot_filter"]
     np.testing.assert_allclose(hold.get_output_port().Eval(hold.GetMyContextFromRoot(ctx)), feet)
     np.testing.assert_allclose(filt.filtered_foot_positions_output.Eval(filt.GetMyContextFromRoot(ctx)), feet)
+
+
+
+# ----------------------------------------------------------------------------
+# walk-anywhere
+
+ENABLED = WalkConfig(walk_anywhere=WalkAnywhereConfig(enabled=True)).validate()
+COMMANDED_BLOCKS = BLOCKS | {"walk_command", "foot_yaw_hold", "foot_yaw_filter"}
+
+
+def test_commanded_controller_systems_and_wiring():
+    """Enabled: a CommandedGaitTransition, a walk_command PassThrough (8), the yaws' hold and filter (2), wired."""
+    systems, diagram = _controller(ENABLED)
+    assert set(systems) == COMMANDED_BLOCKS
+    gait, reg, swing = systems["gait_transition"], systems["simulated_regulator"], systems["swing_foot"]
+    assert isinstance(gait, CommandedGaitTransition)
+    assert isinstance(systems["walk_command"], PassThrough) and systems["walk_command"].get_input_port().size() == 8
+    assert isinstance(systems["foot_yaw_hold"], ZeroOrderHold) and systems["foot_yaw_hold"].get_input_port().size() == 2
+    assert isinstance(systems["foot_yaw_filter"], FootTargetFilter)
+    ctx = diagram.CreateDefaultContext()
+    assert reg.heading_input.HasValue(reg.GetMyContextFromRoot(ctx))
+    assert gait.filtered_foot_yaws_input.HasValue(gait.GetMyContextFromRoot(ctx))
+    assert swing.filtered_foot_yaws_input.HasValue(swing.GetMyContextFromRoot(ctx))
+    assert gait.walk_command_input.HasValue(gait.GetMyContextFromRoot(ctx))  # through the PassThrough
+    # The paper's controller leaves the regulator's heading unconnected.
+    paper, paper_diagram = _controller()
+    reg0 = paper["simulated_regulator"]
+    assert not reg0.heading_input.HasValue(reg0.GetMyContextFromRoot(paper_diagram.CreateDefaultContext()))
+
+
+def test_logged_ports_of_a_commanded_walk():
+    """logged_ports: LOGGED_PORTS for the paper, plus COMMANDED_LOGGED_PORTS (each an existing output) when enabled."""
+    assert logged_ports(CFG) == LOGGED_PORTS
+    assert logged_ports(ENABLED) == LOGGED_PORTS + COMMANDED_LOGGED_PORTS
+    systems, _ = _controller(ENABLED)
+    for name, system, port in COMMANDED_LOGGED_PORTS:
+        s = systems[system]
+        out = s.get_output_port() if port is None else s.GetOutputPort(port)
+        assert out.size() == {"foot_yaws": 2, "walk_command": 8}[name], name
+
+
+def test_connect_walk_command_source_or_exported_port():
+    """connect_walk_command: a source is added as walk_command_source; None exports walk_command; the paper: nothing."""
+    builder = DiagramBuilder()
+    com = builder.AddNamedSystem("com", ConstantVectorSource([0.0, 0.0, 0.0, 0.0]))
+    systems = add_walking_controller(builder, ENABLED, com.get_output_port(), None)
+    source = GoalCommand(0.3, 0.0)
+    assert connect_walk_command(builder, systems, source) is source
+    assert systems["walk_command_source"] is source
+    diagram = builder.Build()
+    assert diagram.num_input_ports() == 0
+    gait = systems["gait_transition"]
+    ctx = diagram.CreateDefaultContext()
+    assert WalkCommand(*gait.walk_command_input.Eval(gait.GetMyContextFromRoot(ctx)).tolist()) == \
+        WalkCommand.goal(0.3, 0.0)
+
+    builder = DiagramBuilder()
+    com = builder.AddNamedSystem("com", ConstantVectorSource([0.0, 0.0, 0.0, 0.0]))
+    systems = add_walking_controller(builder, ENABLED, com.get_output_port(), None)
+    assert connect_walk_command(builder, systems, None) is None
+    diagram = builder.Build()
+    assert diagram.num_input_ports() == 1 and diagram.get_input_port(0).get_name() == "walk_command"
+    assert diagram.get_input_port(0).size() == 8
+
+    builder = DiagramBuilder()
+    com = builder.AddNamedSystem("com", ConstantVectorSource([0.0, 0.0, 0.0, 0.0]))
+    systems = add_walking_controller(builder, CFG, com.get_output_port(), None)
+    assert connect_walk_command(builder, systems, GoalCommand(0.3, 0.0)) is None
+    assert "walk_command_source" not in systems and builder.Build().num_input_ports() == 0
+
+
+def test_command_source_for_each_kind_of_command():
+    """command_source: None -> None; a goal -> GoalCommand; a velocity -> a CommandSchedule from 0; a schedule;
+    a system with a walk_command_output -> itself."""
+    assert command_source(None) is None
+    goal = command_source(WalkCommand.goal(0.3, -0.1, 0.5))
+    assert isinstance(goal, GoalCommand)
+    assert goal.goal(goal.CreateDefaultContext()) == WalkCommand.goal(0.3, -0.1, 0.5)
+    velocity = command_source(WalkCommand.velocity(0.2))
+    assert isinstance(velocity, CommandSchedule)
+    assert velocity.schedule(velocity.CreateDefaultContext()) == (TimedCommand(0.0, WalkCommand.velocity(0.2)),)
+    schedule = (TimedCommand(0.0, WalkCommand.velocity(0.1)), TimedCommand(1.0, WalkCommand.stand()))
+    timed = command_source(list(schedule))
+    assert isinstance(timed, CommandSchedule) and timed.schedule(timed.CreateDefaultContext()) == schedule
+    panel_like = GoalCommand(0.0, 0.0)
+    assert command_source(panel_like) is panel_like
+
+
+def test_commanded_config_is_the_config_without_a_command():
+    """commanded_config(cfg, None) is cfg; a command turns walk_anywhere on in a copy."""
+    assert commanded_config(CFG, None) is CFG
+    on = commanded_config(CFG, WalkCommand.velocity(0.1))
+    assert on is not CFG and on.walk_anywhere.enabled and not CFG.walk_anywhere.enabled
+    assert commanded_config(on, WalkCommand.goal(1.0, 0.0)) is on
