@@ -140,6 +140,10 @@ class WalkAnywhereConfig:
     """The most a sole turns in one swing, and stands turned from the other (deg, (0, 45])."""
     clearance_m: float = 0.002
     """Least gap (m) the step planner leaves between the two soles beyond touching."""
+    max_sideways_m: float = 0.0
+    """How much wider than the stance a side step may put the feet (m, [0, 0.3]); 0: a third of the stride."""
+    max_stride_change_m: float = 0.0
+    """Largest change of the body's move from one step to the next (m, [0, 0.3]); 0: a third of the stride."""
     target_beyond: float = 0.05
     """The kicking foot aims this fraction of its step beyond the planned landing, so the filtered foot
     crosses theta = 1 instead of creeping up to it ([0, 0.5])."""
@@ -150,16 +154,22 @@ class WalkAnywhereConfig:
     min_swing_s: float = 0.0
     """A swing lasts at least this long (s, [0, 1]): theta of eq. (10) is held to the elapsed fraction of it,
     so a short step lifts the foot for that long (the full body's COM needs it to move onto the pivot)."""
+    catch_up: bool = True
+    """Velocity mode: the steps catch up with the commanded body (the command integrated over time), up to
+    what a step can make up, so a segment's mean speed follows the command instead of trailing it by the
+    start-up ramp and the step a change comes late."""
     liftoff_capture_margin_m: float = -1.0
     """>= 0: a foot lifts only once the COM's capture point is within this (m) of the pivot sole across the
     pivot's heading, besides the paper's rule (the desired ZMP in the pivot sole); negative: off ([-1, 0.1])."""
 
     def validate(self) -> "WalkAnywhereConfig":
-        if not isinstance(self.enabled, bool):
-            raise ConfigError(f"walk_anywhere.enabled: must be true or false, got {self.enabled!r}")
+        for name in ("enabled", "catch_up"):
+            if not isinstance(getattr(self, name), bool):
+                raise ConfigError(f"walk_anywhere.{name}: must be true or false, got {getattr(self, name)!r}")
         for name, lo, hi in (("max_yaw_deg", 0.0, 45.0), ("clearance_m", 0.0, 0.05),
                              ("target_beyond", 0.0, 0.5), ("iota_deadband_m2", 0.0, 1e-3),
                              ("replan_before_theta", 0.0, 1.0), ("min_swing_s", 0.0, 1.0),
+                             ("max_sideways_m", 0.0, 0.3), ("max_stride_change_m", 0.0, 0.3),
                              ("liftoff_capture_margin_m", -1.0, 0.1)):
             v = getattr(self, name)
             if not _finite(v) or not lo <= v <= hi or (name == "max_yaw_deg" and v == 0.0):
@@ -447,8 +457,9 @@ class WalkConfig:
         (``StepLimits.for_walk``) with ``walk_anywhere``'s yaw limit and clearance, validated."""
         from .core.command import StepLimits
         w = self.walk_anywhere
+        extra = {k: getattr(w, k) for k in ("max_sideways_m", "max_stride_change_m") if getattr(w, k) > 0.0}
         return StepLimits.for_walk(self.stride_m, self.foot_y_m, max_yaw_rad=math.radians(w.max_yaw_deg),
-                                   clearance_m=w.clearance_m,
+                                   clearance_m=w.clearance_m, **extra,
                                    inner_boundary_offset_m=self.inner_boundary_offset_m).validate(self.sole)
 
     def with_overrides(self, **kwargs) -> "WalkConfig":

@@ -15,9 +15,10 @@ import math
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 
-from ..core.command import WALK_COMMAND_SIZE, StepLimits, WalkCommand, plan_step
+from ..core.command import (WALK_COMMAND_SIZE, StepLimits, WalkCommand, advance_commanded_body, body_frame,
+                            capped_lag, plan_step)
 from ..core.gait import DOUBLE, LEFT, SETTLED, SINGLE, STOPPING, WALKING, GaitState
-from ..core.heading import (Pose2, angle_difference, feet_heading, pose_swing_progress, realigned_reference,
+from ..core.heading import (Pose2, angle_difference, compose, feet_heading, relative_pose, pose_swing_progress, realigned_reference,
                             rotated_sole_edges, timed_swing_progress, to_heading, to_world)
 from ..core.polygon import Sole, inside_edges
 
@@ -112,7 +113,7 @@ class CommandedGaitTransition(LeafSystem):
     def __init__(self, *, sole: Sole, r: float, limits: StepLimits, initial_feet, initial_com_m=(0.0, 0.0),
                  first_swing_foot: str = "right", settle_speed_mps: float = 0.05, period_s: float = 0.001,
                  contact_touchdown_theta: float = 1.0, replan_before_theta: float = 0.5, min_swing_s: float = 0.0,
-                 liftoff_capture_margin_m: float = -1.0, omega: float = 6.0):
+                 liftoff_capture_margin_m: float = -1.0, omega: float = 6.0, catch_up: bool = True):
         super().__init__()
         self._sole = tuple(sole)
         self._r = float(r)
@@ -126,6 +127,8 @@ class CommandedGaitTransition(LeafSystem):
         self._min_swing = float(min_swing_s)
         self._capture_margin = float(liftoff_capture_margin_m)
         self._omega = float(omega)
+        self._catch_up = bool(catch_up)
+        self._period = float(period_s)
         # The yaw weight of eq. (10) with yaw: the toe's travel when the sole turns.
         self._yaw_length = 0.5 * (self._sole[0] + self._sole[1])
         self.com_state_input = self.DeclareVectorInputPort("com_state", 4)
@@ -138,6 +141,9 @@ class CommandedGaitTransition(LeafSystem):
         g0 = self.initial_gait_state()
         self._state_index = self.DeclareDiscreteState(BasicVector(list(g0)))
         self._support_index = self.DeclareDiscreteState(BasicVector(list(g0.support())))
+        # The commanded body (velocity mode): the command integrated over time from the COM (x, y, yaw), the
+        # COM's lag behind it at the last touchdown (u, w, yaw), and 1 while a velocity command is integrated.
+        self._body_index = self.DeclareDiscreteState(BasicVector([0.0] * 7))
         xd = {self.xd_ticket()}
         feet = {p.ticket() for p in (self.filtered_foot_positions_input, self.filtered_foot_yaws_input,
                                      self.foot_contact_input)}
@@ -187,10 +193,53 @@ class CommandedGaitTransition(LeafSystem):
         return timed_swing_progress(pose_swing_progress(foot_pose, g.kick0_pose, g.landing_pose, self._yaw_length),
                                     t - g.liftoff_t, self._min_swing)
 
+    def _body(self, g: GaitState) -> Pose2:
+        """The walk's body frame: half the stance width beside the pivot, with its yaw."""
+        p = g.pivot_foot
+        return body_frame(g.foot_pose(p), p == LEFT, self._limits.stance_width_m)
+
+    def commanded_body(self, context) -> tuple:
+        """(the commanded body pose, the COM's lag behind it taken at the last touchdown (m, m, rad, in the
+        body frame), active) of this context."""
+        v = context.get_discrete_state(self._body_index).get_value().tolist()
+        return Pose2(*v[0:3]), Pose2(*v[3:6]), v[6] > 0.5
+
     def _plan(self, g: GaitState, kicking, context):
         cmd = WalkCommand(*self.walk_command_input.Eval(context).tolist())
         p = g.pivot_foot
-        return plan_step(g.foot_pose(p), kicking, p != LEFT, cmd, g.last_step_s, self._limits, self._sole)
+        lag = (0.0, 0.0, 0.0)
+        if self._catch_up:
+            _, last_lag, active = self.commanded_body(context)
+            if active and not cmd.is_goal and not cmd.is_stop:
+                lag = last_lag
+        return plan_step(g.foot_pose(p), kicking, p != LEFT, cmd, g.last_step_s, self._limits, self._sole, lag)
+
+    def _next_commanded_body(self, g_new: GaitState, landed: bool, context) -> list:
+        """The commanded body's state after this tick: integrated over the period in velocity mode (started
+        on the COM, facing the pivot's yaw); at a touchdown the walk's lag behind it (the COM's forward, the
+        body frame's across), capped, in the walk's new body frame."""
+        cmd = WalkCommand(*self.walk_command_input.Eval(context).tolist())
+        body, lag, active = self.commanded_body(context)
+        if cmd.is_goal or cmd.is_stop:
+            return [0.0] * 7
+        x, y = self.com_state_input.Eval(context).tolist()[0:2]
+        # Where the walk is: forward, the COM (the body frame runs half a step ahead of it at a touchdown);
+        # across, the body frame (the COM sways across it every step); its heading, the feet's.
+        b = self._body(g_new)
+        here = compose(b, to_heading(b, x, y)[0], 0.0, 0.0)
+        heading = feet_heading(g_new.foot_pose(LEFT), g_new.foot_pose(1)).yaw
+        if not active:
+            return [here.x, here.y, heading, 0.0, 0.0, 0.0, 1.0]
+        body = advance_commanded_body(body, cmd, self._period)
+        if landed:
+            # The position's lag in the walk's body frame, the yaw's behind the feet's heading.
+            lag = capped_lag(here, Pose2(body.x, body.y, here.yaw + angle_difference(body.yaw, heading)),
+                             self._limits)
+            # Beyond what a step can catch up the commanded body is pulled back: no debt that would run on
+            # after the command changes.
+            pulled = compose(here, lag.x, lag.y, 0.0)
+            body = Pose2(pulled.x, pulled.y, heading + lag.yaw)
+        return [*body, *lag, 1.0]
 
     # ------------------------------------------------------------- transition
     def _calc_transition(self, context, value):
@@ -284,19 +333,24 @@ class CommandedGaitTransition(LeafSystem):
         output.SetAtIndex(0, g.left_yaw if g.pivot_foot == LEFT else g.right_yaw)
 
     # ----------------------------------------------------------------- update
+    def _landed(self, g: GaitState, context) -> GaitState:
+        """The touchdown: the kicking foot stands where it is with the landing yaw and becomes the pivot."""
+        k = g.kicking_foot
+        foot = self._foot_pose(g, context)
+        now = context.get_time()
+        return g.with_pose(k, (foot.x, foot.y, g.landing_yaw))._replace(
+            phase=DOUBLE, pivot=float(k), steps_done=g.steps_done + 1, last_step_s=now - g.t_touchdown,
+            t_touchdown=now)
+
     def _update(self, context, discrete_state):
         t = self.transition_cache.Eval(context)
+        if self._catch_up:
+            g = self._state(context)
+            g_new = g if t is _STAY else (self._landed(g, context) if t is _LAND else t[1])
+            discrete_state.get_mutable_vector(self._body_index).SetFromVector(
+                self._next_commanded_body(g_new, t is _LAND, context))
         if t is _STAY:
             return
-        if t is _LAND:
-            g = self._state(context)
-            k = g.kicking_foot
-            foot = self._foot_pose(g, context)
-            now = context.get_time()
-            g = g.with_pose(k, (foot.x, foot.y, g.landing_yaw))._replace(
-                phase=DOUBLE, pivot=float(k), steps_done=g.steps_done + 1, last_step_s=now - g.t_touchdown,
-                t_touchdown=now)
-        else:
-            g = t[1]
+        g = self._landed(self._state(context), context) if t is _LAND else t[1]
         discrete_state.get_mutable_vector(self._state_index).SetFromVector(g)
         discrete_state.get_mutable_vector(self._support_index).SetFromVector(g.support())

@@ -500,7 +500,7 @@ def step_duration(last_step_s: float, limits: StepLimits) -> float:
 
 
 def plan_velocity_step(pivot, kicking, kicking_left: bool, command: WalkCommand, last_step_s: float,
-                       limits: StepLimits, sole: Sole) -> StepPlan:
+                       limits: StepLimits, sole: Sole, lag=(0.0, 0.0, 0.0)) -> StepPlan:
     """Velocity mode: the step that moves the body frame as the command would over one step duration.
 
     T = :func:`step_duration` (the last step's duration, so the mean speed
@@ -516,14 +516,20 @@ def plan_velocity_step(pivot, kicking, kicking_left: bool, command: WalkCommand,
     from the last step's by at most ``max_stride_change_m`` per axis.  A
     stop command gives :func:`stand_plan`.  Poses (x, y, yaw) in m and rad,
     world frame; ``kicking`` is the kicking foot's pose at lift-off.
+    ``lag`` (m, m, rad, in the pivot's body frame): how far the commanded
+    body (the command integrated over time) is ahead of where the walk's
+    body frame is; the step adds it, within the limits, so the walk catches
+    up after a start or a change of command and the mean speed follows the
+    command rather than trailing it by the ramp.
     """
     if command.is_stop:
         return stand_plan(pivot, kicking, kicking_left, limits, sole)
     w = limits.stance_width_m
     t = step_duration(last_step_s, limits)
     kick0 = relative_pose(pivot, kicking)
-    yaw = clamp_landing_yaw(command.wz_radps * t, kick0.yaw, limits, command.vx_mps * t)
+    yaw = clamp_landing_yaw(command.wz_radps * t + lag[2], kick0.yaw, limits, command.vx_mps * t + lag[0])
     au, aw = arc_displacement(command.vx_mps, command.vy_mps, yaw / t, t)
+    au, aw = au + lag[0], aw + lag[1]
     side = _side(kicking_left)
     if side * aw > 0.0:
         # A leading side step also takes what the trailing one cannot: that one is held at the
@@ -656,10 +662,25 @@ def plan_goal_step(pivot, kicking, kicking_left: bool, goal, limits: StepLimits,
 
 
 def plan_step(pivot, kicking, kicking_left: bool, command: WalkCommand, last_step_s: float, limits: StepLimits,
-              sole: Sole) -> StepPlan:
+              sole: Sole, lag=(0.0, 0.0, 0.0)) -> StepPlan:
     """The next step for a command: :func:`plan_goal_step` in goal mode (unless stopped), else
-    :func:`plan_velocity_step`."""
+    :func:`plan_velocity_step` (with its ``lag``)."""
     command = WalkCommand(*command)
     if command.is_goal and not command.is_stop:
         return plan_goal_step(pivot, kicking, kicking_left, command.goal_pose, limits, sole)
-    return plan_velocity_step(pivot, kicking, kicking_left, command, last_step_s, limits, sole)
+    return plan_velocity_step(pivot, kicking, kicking_left, command, last_step_s, limits, sole, lag)
+
+
+def advance_commanded_body(body, command: WalkCommand, dt: float) -> Pose2:
+    """The commanded body pose ``dt`` (s) later: moved along the arc of the command's (vx, vy) turning at wz
+    (in its own heading frame)."""
+    du, dw = arc_displacement(command.vx_mps, command.vy_mps, command.wz_radps, dt)
+    return compose(body, du, dw, command.wz_radps * dt)
+
+
+def capped_lag(body, commanded_body, limits: StepLimits) -> Pose2:
+    """The commanded body seen from the walk's ``body`` frame (m, m, rad), each part capped at what one
+    step can catch up (``max_stride_change_m``; half of ``max_yaw_rad``): the velocity mode's ``lag``."""
+    rel = relative_pose(body, commanded_body)
+    d, a = limits.max_stride_change_m, limits.max_yaw_rad
+    return Pose2(_clamp(rel.x, -d, d), _clamp(rel.y, -d, d), _clamp(rel.yaw, -a, a))

@@ -9,8 +9,11 @@ largest distance outside the real (turned) support polygon, the least gap
 between the soles (the standing soles and the swinging sole's footprint
 against the pivot's; > 0: disjoint).  For the command sequence: each
 segment's mean forward and leftward speed (the COM's displacement in the
-heading frame at the segment's start over its duration) and mean yaw rate
-(the feet heading's turn over it), and whether the walk ends at rest.
+heading frame at the segment's start over its duration), the least-squares
+slope of the COM's path over it (insensitive to the COM's sway at the two
+ends), and the mean yaw rate (the turn of the heading over it: the mean of
+the soles' yaws as commanded to the feet, the IK's torso yaw), and whether
+the walk ends at rest.
 """
 
 from __future__ import annotations
@@ -23,7 +26,8 @@ import numpy as np
 
 from ..core.command import TimedCommand, WalkCommand, parse_goal
 from ..core.gait import LEFT, RIGHT, GaitState
-from ..core.heading import Pose2, angle_difference, feet_heading, rotated_sole_polygon, separating_gap, to_heading
+from ..core.heading import (Pose2, angle_difference, feet_heading, mean_angle, rotated_sole_polygon, separating_gap,
+                            to_heading)
 
 #: The goals of the issue (x m, y m, yaw deg) for the pendulum and the replay, and for the full body.
 GOALS = ((1.0, 0.0, 0.0), (0.0, 0.3, 0.0), (-0.5, 0.0, 0.0), (0.6, 0.4, 90.0), (0.0, 0.0, 180.0))
@@ -69,18 +73,32 @@ def goal_errors(result, goal) -> tuple:
             math.degrees(abs(angle_difference(heading.yaw, goal[2]))))
 
 
+def headings(result) -> list:
+    """The robot's heading at each sample (rad): the circular mean of the two soles' yaws as commanded to the
+    feet (the logged ``foot_yaws``: the swinging sole turning with its filter; the IK's torso yaw target), or
+    of the standing soles' yaws without that log."""
+    if result.foot_yaws is not None:
+        return [mean_angle(a, b) for a, b in result.foot_yaws.tolist()]
+    return [feet_heading(g.foot_pose(LEFT), g.foot_pose(RIGHT)).yaw for g in _gaits(result)]
+
+
 def segment_means(result, t0: float, t1: float) -> dict:
-    """The mean forward / leftward speed (m/s, in the feet heading frame at ``t0``) and yaw rate (deg/s)
-    of the walk between ``t0`` and ``t1`` (s)."""
+    """The mean forward / leftward speed (m/s, in the heading frame at ``t0``) and yaw rate (deg/s) of the
+    walk between ``t0`` and ``t1`` (s), and the least-squares slopes of the COM's path."""
     t = result.t
     i, j = (min(int(np.searchsorted(t, v)), len(t) - 1) for v in (t0, t1))
-    gaits = _gaits(result)
-    headings = [feet_heading(g.foot_pose(LEFT), g.foot_pose(RIGHT)).yaw for g in gaits[i:j + 1]]
+    yaws = headings(result)[i:j + 1]
     com = result.com_state
-    du, dw = to_heading(Pose2(com[i][0], com[i][1], headings[0]), com[j][0], com[j][1])
-    turn = sum(angle_difference(b, a) for a, b in zip(headings, headings[1:]))
+    du, dw = to_heading(Pose2(com[i][0], com[i][1], yaws[0]), com[j][0], com[j][1])
+    turn = sum(angle_difference(b, a) for a, b in zip(yaws, yaws[1:]))
     dt = t[j] - t[i]
-    return {"forward_mps": du / dt, "leftward_mps": dw / dt, "yaw_rate_degps": math.degrees(turn / dt)}
+    # Besides the mean (end to end): the least-squares slope of the COM's path, which the lateral sway of
+    # the COM at the two ends does not move.
+    frame = Pose2(com[i][0], com[i][1], yaws[0])
+    uw = np.array([to_heading(frame, c[0], c[1]) for c in com[i:j + 1]])
+    slope_u, slope_w = np.polyfit(t[i:j + 1] - t[i], uw, 1)[0]
+    return {"forward_mps": du / dt, "leftward_mps": dw / dt, "yaw_rate_degps": math.degrees(turn / dt),
+            "forward_fit_mps": float(slope_u), "leftward_fit_mps": float(slope_w)}
 
 
 def walk_metrics(result) -> dict:
@@ -156,9 +174,11 @@ def main(argv=None) -> int:
             c = run_commands(model)
             rows["commands"] = c
             for s in c["segments"]:
-                print(f"{model:15s} {s['t0_s']:g}-{s['t1_s']:g} s command {s['command']}: forward "
-                      f"{s['forward_mps']:.3f} m/s, leftward {s['leftward_mps']:.3f} m/s, yaw rate "
-                      f"{s['yaw_rate_degps']:.1f} deg/s", flush=True)
+                vx, vy, wz = s["command"]
+                print(f"{model:15s} {s['t0_s']:g}-{s['t1_s']:g} s command ({vx:g} m/s, {vy:g} m/s, {wz:.0f} deg/s): "
+                      f"mean forward {s['forward_mps']:.3f} m/s, leftward {s['leftward_mps']:.3f} m/s, yaw rate "
+                      f"{s['yaw_rate_degps']:.1f} deg/s; fitted forward {s['forward_fit_mps']:.3f}, leftward "
+                      f"{s['leftward_fit_mps']:.3f} m/s", flush=True)
             print(f"{model:15s} commands: fell {c['fell']}, {c['steps']} steps, final speed "
                   f"{c['final_speed_mps']:.1e} m/s, least sole gap {c['min_sole_gap_m']*1e3:.1f} mm", flush=True)
     if args.json:

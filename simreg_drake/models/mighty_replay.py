@@ -58,8 +58,12 @@ def mighty_walk_config() -> WalkConfig:
                         inner_boundary_offset_m=2.0 * mighty.SOLE_HALF_WIDTH_M, stride_m=0.1, com_height_m=0.26,
                         max_foot_lag_m=0.08).validate()
     # The step bounds of adaptive stepping (and of the capture bound): mighty's reach as the IK finds it.
+    # Walk-anywhere: the body's move may change by 5 cm a step (a third of the 0.1 m stride ramps a 0.2 m/s
+    # command up over three steps and the segment's mean trails it by 18 %).
     return dataclasses.replace(config, max_step_length_m=round(mighty_stride_limit_m(config), 4),
-                               max_step_width_m=round(mighty_step_width_limit_m(config), 4)).validate()
+                               max_step_width_m=round(mighty_step_width_limit_m(config), 4),
+                               walk_anywhere=dataclasses.replace(config.walk_anywhere, max_stride_change_m=0.05)
+                               ).validate()
 
 
 def ik_observer_for(config: WalkConfig, plant: MultibodyPlant | None = None, **tuning) -> IkObserver:
