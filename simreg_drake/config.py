@@ -158,12 +158,15 @@ class WalkAnywhereConfig:
     """Velocity mode: the steps catch up with the commanded body (the command integrated over time), up to
     what a step can make up, so a segment's mean speed follows the command instead of trailing it by the
     start-up ramp and the step a change comes late."""
+    blend_short_steps: bool = False
+    """The lateral reference of single support moves toward the landing foot over every swing (the modified
+    reading's blend), not only over steps whose reference is outside the pivot sole."""
     liftoff_capture_margin_m: float = -1.0
     """>= 0: a foot lifts only once the COM's capture point is within this (m) of the pivot sole across the
     pivot's heading, besides the paper's rule (the desired ZMP in the pivot sole); negative: off ([-1, 0.1])."""
 
     def validate(self) -> "WalkAnywhereConfig":
-        for name in ("enabled", "catch_up"):
+        for name in ("enabled", "catch_up", "blend_short_steps"):
             if not isinstance(getattr(self, name), bool):
                 raise ConfigError(f"walk_anywhere.{name}: must be true or false, got {getattr(self, name)!r}")
         for name, lo, hi in (("max_yaw_deg", 0.0, 45.0), ("clearance_m", 0.0, 0.05),

@@ -24,6 +24,7 @@ from ..core.polygon import Sole, inside_edges
 
 _STAY = ("stay",)
 _LAND = ("land",)
+_CONTACT = ("contact",)  # a touchdown on the full body's contact before theta = 1
 _LIFT = ("lift",)
 # ("plan", gait): the gait state with a re-planned reference or landing (no phase change).
 
@@ -72,17 +73,19 @@ class CommandedGaitTransition(LeafSystem):
       fraction of ``min_swing_s``, so a short step still swings that long)
       reaches 1, or on the
       ``foot_contact`` input (optional, the full body) once theta >=
-      ``contact_touchdown_theta``: the foot stands where it is with the
-      landing yaw, becomes the pivot, and the step's duration is kept (the
+      ``contact_touchdown_theta``: the foot stands where it is, with the
+      landing yaw (on contact: turned as it is), becomes the pivot, and the step's duration is kept (the
       velocity mode's step time).
     * **Reference in single support** (the ``modified`` reading's blend,
       realigned): for a step whose reference is outside the pivot sole,
       ref = to_world(pivot, r s_u, (1 - theta) r s_w + theta w_landing); a
-      short step keeps its reference (it swings faster than the COM can
-      follow a blend).
+      short step keeps its reference (on the pendulum it swings faster than
+      the COM can follow a blend), unless ``blend_short_steps`` (with a
+      minimum swing time: the full body, whose COM lags its reference,
+      needs the lateral transfer spread over the swing).
 
     ``heading`` is the pivot sole's yaw (rad): the realigned frame the
-    simulated regulator and the foot planner work in.  ``touchdown`` and
+    simulated regulator, the foot planner and eq. (11) work in.  ``touchdown`` and
     ``zmp_reset`` as in :class:`~simreg_drake.blocks.gait_transition.GaitTransition`.
     Arguments: ``sole``, ``r`` of eq. (11), ``limits``
     (:class:`~simreg_drake.core.command.StepLimits`), ``initial_feet``
@@ -113,7 +116,8 @@ class CommandedGaitTransition(LeafSystem):
     def __init__(self, *, sole: Sole, r: float, limits: StepLimits, initial_feet, initial_com_m=(0.0, 0.0),
                  first_swing_foot: str = "right", settle_speed_mps: float = 0.05, period_s: float = 0.001,
                  contact_touchdown_theta: float = 1.0, replan_before_theta: float = 0.5, min_swing_s: float = 0.0,
-                 liftoff_capture_margin_m: float = -1.0, omega: float = 6.0, catch_up: bool = True):
+                 liftoff_capture_margin_m: float = -1.0, omega: float = 6.0, catch_up: bool = True,
+                 blend_short_steps: bool = False):
         super().__init__()
         self._sole = tuple(sole)
         self._r = float(r)
@@ -128,6 +132,7 @@ class CommandedGaitTransition(LeafSystem):
         self._capture_margin = float(liftoff_capture_margin_m)
         self._omega = float(omega)
         self._catch_up = bool(catch_up)
+        self._blend_short = bool(blend_short_steps)
         self._period = float(period_s)
         # The yaw weight of eq. (10) with yaw: the toe's travel when the sole turns.
         self._yaw_length = 0.5 * (self._sole[0] + self._sole[1])
@@ -255,7 +260,7 @@ class CommandedGaitTransition(LeafSystem):
                 return _LAND
             if theta >= self._contact_theta and self.foot_contact_input.HasValue(context) \
                     and self.foot_contact_input.Eval(context)[g.kicking_foot] > 0.5:
-                return _LAND
+                return _CONTACT
             if g.stage != WALKING or theta >= self._replan_theta:
                 return _STAY
             # The landing follows the command until mid-swing, so a new command acts in this step.
@@ -316,14 +321,15 @@ class CommandedGaitTransition(LeafSystem):
         rx, ry = g.ref_x, g.ref_y
         if g.is_single and g.stage == WALKING:
             pivot = g.foot_pose(g.pivot_foot)
-            if not inside_edges(rotated_sole_edges(*pivot, *self._sole), g.ref_x, g.ref_y):
+            if self._blend_short or not inside_edges(rotated_sole_edges(*pivot, *self._sole), g.ref_x, g.ref_y):
                 theta = self.progress(g, self._foot_pose(g, context), context.get_time())
                 lw = to_heading(pivot, g.landing_x, g.landing_y)[1]
                 rx, ry = to_world(pivot, self._r * g.stride_u, (1.0 - theta) * self._r * g.stride_w + theta * lw)
         output.SetFromVector((rx, ry))
 
     def _calc_touchdown(self, context, output):
-        output.SetAtIndex(0, 1.0 if self.transition_cache.Eval(context) is _LAND else 0.0)
+        t = self.transition_cache.Eval(context)
+        output.SetAtIndex(0, 1.0 if t is _LAND or t is _CONTACT else 0.0)
 
     def _calc_zmp_reset(self, context, output):
         output.SetFromVector(self.desired_zmp_input.Eval(context))
@@ -333,12 +339,14 @@ class CommandedGaitTransition(LeafSystem):
         output.SetAtIndex(0, g.left_yaw if g.pivot_foot == LEFT else g.right_yaw)
 
     # ----------------------------------------------------------------- update
-    def _landed(self, g: GaitState, context) -> GaitState:
-        """The touchdown: the kicking foot stands where it is with the landing yaw and becomes the pivot."""
+    def _landed(self, g: GaitState, context, on_contact: bool) -> GaitState:
+        """The touchdown: the kicking foot stands where it is and becomes the pivot, with the landing's yaw
+        (theta = 1), or on contact as it is turned (a foot landing on contact before theta = 1 is still
+        turning, and a grounded sole told to turn on would twist against the ground)."""
         k = g.kicking_foot
         foot = self._foot_pose(g, context)
         now = context.get_time()
-        return g.with_pose(k, (foot.x, foot.y, g.landing_yaw))._replace(
+        return g.with_pose(k, (foot.x, foot.y, foot.yaw if on_contact else g.landing_yaw))._replace(
             phase=DOUBLE, pivot=float(k), steps_done=g.steps_done + 1, last_step_s=now - g.t_touchdown,
             t_touchdown=now)
 
@@ -346,11 +354,15 @@ class CommandedGaitTransition(LeafSystem):
         t = self.transition_cache.Eval(context)
         if self._catch_up:
             g = self._state(context)
-            g_new = g if t is _STAY else (self._landed(g, context) if t is _LAND else t[1])
+            landed = t is _LAND or t is _CONTACT
+            g_new = g if t is _STAY else (self._landed(g, context, t is _CONTACT) if landed else t[1])
             discrete_state.get_mutable_vector(self._body_index).SetFromVector(
-                self._next_commanded_body(g_new, t is _LAND, context))
+                self._next_commanded_body(g_new, landed, context))
         if t is _STAY:
             return
-        g = self._landed(self._state(context), context) if t is _LAND else t[1]
+        if t is _LAND or t is _CONTACT:
+            g = self._landed(self._state(context), context, t is _CONTACT)
+        else:
+            g = t[1]
         discrete_state.get_mutable_vector(self._state_index).SetFromVector(g)
         discrete_state.get_mutable_vector(self._support_index).SetFromVector(g.support())

@@ -31,6 +31,7 @@ TASK_SIZE = 9
 MEMORY_SIZE = 25
 """The update's memory: task, task rate, L, dL/dt, ticks seen."""
 _LEFT_DOWN, _RIGHT_DOWN = Support._fields.index("left_down"), Support._fields.index("right_down")
+_LEFT_YAW, _RIGHT_YAW = Support._fields.index("left_yaw"), Support._fields.index("right_yaw")
 
 
 class FeedForwardModel(NamedTuple):
@@ -157,8 +158,22 @@ def _moment(dx, dy, dz, F):
 
 
 @njit(cache=True)
-def clip_cop(model, k, sole_W, wrench):
-    """The single-support sole wrench [moment (3), force (3)] with its centre of pressure within :func:`cop_limits`."""
+def clamp_in_sole(cx, cy, px, py, yaw, toe, heel, side):
+    """(cx, cy) moved into the sole rectangle around (px, py) turned by ``yaw`` (rad): [-heel, toe] along the
+    sole, [-side, side] across it (m, world).  At yaw 0 the world-axis clamp (bit for bit)."""
+    if yaw == 0.0:
+        return _clamp(cx, px - heel, px + toe), _clamp(cy, py - side, py + side)
+    c, s = math.cos(yaw), math.sin(yaw)
+    dx, dy = cx - px, cy - py
+    u = _clamp(c * dx + s * dy, -heel, toe)
+    w = _clamp(-s * dx + c * dy, -side, side)
+    return px + c * u - s * w, py + s * u + c * w
+
+
+@njit(cache=True)
+def clip_cop(model, k, sole_W, wrench, yaw=0.0):
+    """The single-support sole wrench [moment (3), force (3)] with its centre of pressure within :func:`cop_limits`
+    (the sole turned by ``yaw``, rad)."""
     M, F = wrench[0:3], wrench[3:6]
     if F[2] <= 1e-6:
         return wrench
@@ -166,8 +181,7 @@ def clip_cop(model, k, sole_W, wrench):
     cx = px + (-M[1] - pz * F[0]) / F[2]
     cy = py + (M[0] - pz * F[1]) / F[2]
     toe, heel, side = cop_limits(model, k, F[2])
-    kx = _clamp(cx, px - heel, px + toe)
-    ky = _clamp(cy, py - side, py + side)
+    kx, ky = clamp_in_sole(cx, cy, px, py, yaw, toe, heel, side)
     if kx == cx and ky == cy:
         return wrench
     out = np.empty(6)
@@ -178,7 +192,7 @@ def clip_cop(model, k, sole_W, wrench):
 
 
 @njit(cache=True)
-def double_support_wrench(model, J_left, J_right, soles, base_force, zmp):
+def double_support_wrench(model, J_left, J_right, soles, base_force, zmp, yaws=np.zeros(2)):
     """Both sole wrenches (12) balancing the base, nearest to a split after the desired ZMP (x, y, m).
 
     Each foot's share falls with the desired ZMP's distance from its sole
@@ -197,8 +211,7 @@ def double_support_wrench(model, J_left, J_right, soles, base_force, zmp):
     toe, heel, side = model.sole[0], model.sole[1], model.sole[2]
     d = np.empty(2)
     for k in range(2):
-        nx = _clamp(zmp[0], soles[k, 0] - heel, soles[k, 0] + toe)
-        ny = _clamp(zmp[1], soles[k, 1] - side, soles[k, 1] + side)
+        nx, ny = clamp_in_sole(zmp[0], zmp[1], soles[k, 0], soles[k, 1], yaws[k], toe, heel, side)
         d[k] = math.hypot(zmp[0] - nx, zmp[1] - ny)
     total = d[0] + d[1]
     s0, s1 = (0.5, 0.5) if total <= 1e-12 else (d[1] / total, d[0] / total)
@@ -208,8 +221,7 @@ def double_support_wrench(model, J_left, J_right, soles, base_force, zmp):
     for k in range(2):
         Fk = (s0 if k == 0 else s1) * F
         t, hh, sd = cop_limits(model, k, Fk[2])
-        cx = _clamp(soles[k, 0] + ox, soles[k, 0] - hh, soles[k, 0] + t)
-        cy = _clamp(soles[k, 1] + oy, soles[k, 1] - sd, soles[k, 1] + sd)
+        cx, cy = clamp_in_sole(soles[k, 0] + ox, soles[k, 1] + oy, soles[k, 0], soles[k, 1], yaws[k], t, hh, sd)
         preferred[6 * k:6 * k + 3] = _moment(cx - soles[k, 0], cy - soles[k, 1], -soles[k, 2], Fk)
         preferred[6 * k + 3:6 * k + 6] = Fk
     W = model.wrench_weights
@@ -249,12 +261,15 @@ def feedforward_update(tree_fields, model_fields, x, desired_com, foot_positions
     task = np.empty(9)
     task[0:3] = desired_com
     task[3:9] = foot_positions
+    yaws = np.zeros(2)
+    if len(support) > _RIGHT_YAW:  # the soles' yaws (walk-anywhere); 0 in the paper's walk
+        yaws[0], yaws[1] = support[_LEFT_YAW], support[_RIGHT_YAW]
     return _feedforward_update(KinematicTree(*tree_fields), FeedForwardModel(*model_fields), x, task, q,
-                               support[_LEFT_DOWN] > 0.5, support[_RIGHT_DOWN] > 0.5, zmp, ik_error.max())
+                               support[_LEFT_DOWN] > 0.5, support[_RIGHT_DOWN] > 0.5, zmp, ik_error.max(), yaws)
 
 
 @njit(cache=True)
-def _feedforward_update(tree, model, x, task, q, left_grounded, right_grounded, zmp, ik_error_m):
+def _feedforward_update(tree, model, x, task, q, left_grounded, right_grounded, zmp, ik_error_m, yaws):
     T = model.period_s
     nu = model.actuated.shape[0]
     u0 = MEMORY_SIZE
@@ -299,7 +314,7 @@ def _feedforward_update(tree, model, x, task, q, left_grounded, right_grounded, 
         base_force[j] = tau[model.base[j]]
     contact = tau.copy()  # tau - J_c^T wrench
     if left_grounded and right_grounded:
-        wrench = double_support_wrench(model, J_left, J_right, soles, base_force, zmp)
+        wrench = double_support_wrench(model, J_left, J_right, soles, base_force, zmp, yaws)
         for k in range(2):
             Jk = J_left if k == 0 else J_right
             for i in range(nv):
@@ -314,7 +329,7 @@ def _feedforward_update(tree, model, x, task, q, left_grounded, right_grounded, 
         for r in range(6):
             for j in range(6):
                 A[j, r] = Jk[r, model.base[j]]
-        wrench = clip_cop(model, k, p_L if k == 0 else p_R, lu_solve_vector(A, base_force)[0])
+        wrench = clip_cop(model, k, p_L if k == 0 else p_R, lu_solve_vector(A, base_force)[0], yaws[k])
         for i in range(nv):
             s = 0.0
             for r in range(6):

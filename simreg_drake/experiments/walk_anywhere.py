@@ -12,7 +12,7 @@ segment's mean forward and leftward speed (the COM's displacement in the
 heading frame at the segment's start over its duration), the least-squares
 slope of the COM's path over it (insensitive to the COM's sway at the two
 ends), and the mean yaw rate (the turn of the heading over it: the mean of
-the soles' yaws as commanded to the feet, the IK's torso yaw), and whether
+the standing soles' yaws, the frame of the command), and whether
 the walk ends at rest.
 """
 
@@ -26,8 +26,7 @@ import numpy as np
 
 from ..core.command import TimedCommand, WalkCommand, parse_goal
 from ..core.gait import LEFT, RIGHT, GaitState
-from ..core.heading import (Pose2, angle_difference, feet_heading, mean_angle, rotated_sole_polygon, separating_gap,
-                            to_heading)
+from ..core.heading import Pose2, angle_difference, feet_heading, rotated_sole_polygon, separating_gap, to_heading
 
 #: The goals of the issue (x m, y m, yaw deg) for the pendulum and the replay, and for the full body.
 GOALS = ((1.0, 0.0, 0.0), (0.0, 0.3, 0.0), (-0.5, 0.0, 0.0), (0.6, 0.4, 90.0), (0.0, 0.0, 180.0))
@@ -74,11 +73,8 @@ def goal_errors(result, goal) -> tuple:
 
 
 def headings(result) -> list:
-    """The robot's heading at each sample (rad): the circular mean of the two soles' yaws as commanded to the
-    feet (the logged ``foot_yaws``: the swinging sole turning with its filter; the IK's torso yaw target), or
-    of the standing soles' yaws without that log."""
-    if result.foot_yaws is not None:
-        return [mean_angle(a, b) for a, b in result.foot_yaws.tolist()]
+    """The robot's heading at each sample (rad): the mean of the standing soles' yaws (the frame of a
+    velocity command's vx, vy)."""
     return [feet_heading(g.foot_pose(LEFT), g.foot_pose(RIGHT)).yaw for g in _gaits(result)]
 
 

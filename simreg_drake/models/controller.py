@@ -80,7 +80,7 @@ def add_walking_controller(builder: DiagramBuilder, config: WalkConfig, com_stat
             contact_touchdown_theta=contact_touchdown_theta,
             replan_before_theta=c.walk_anywhere.replan_before_theta, min_swing_s=c.walk_anywhere.min_swing_s,
             liftoff_capture_margin_m=c.walk_anywhere.liftoff_capture_margin_m, omega=c.omega,
-            catch_up=c.walk_anywhere.catch_up))
+            catch_up=c.walk_anywhere.catch_up, blend_short_steps=c.walk_anywhere.blend_short_steps))
     else:
         s["gait_transition"] = builder.AddNamedSystem("gait_transition", GaitTransition(
             sole=c.sole, stride_m=c.stride_m, r=c.r, steps=c.steps, initial_feet=c.initial_feet,

@@ -124,6 +124,12 @@ def mighty_dynamic_walk_config() -> WalkConfig:
     * adaptive stepping's landing circle grows only once the capture point
       runs 2 cm beyond the nominal landing point (``capture_margin_m``
       -0.02): this walk lands its feet up to 9 mm behind the capture point.
+    * walk-anywhere (``walk_anywhere``): a swing lasts at least 0.2 s and
+      the lateral reference moves toward the landing foot over every swing
+      (a short side step landing 0.1 s after it lifted, with the reference
+      jumping at touchdown, left the COM behind and the sideways walk fell
+      at its fifth step); the body's move changes by a third of the stride
+      a step.
 
     The paper's gait parameters (r, poles) are kept.  It stands, walks its
     20 steps and stops, every landing within 5 mm of its footprint
@@ -136,7 +142,9 @@ def mighty_dynamic_walk_config() -> WalkConfig:
         foot_max_accel_mps2=3.0, land_on_circle=False, observer_bandwidth_radps=1.5, capture_margin_m=-0.02,
         full_body=dataclasses.replace(base.full_body, feedforward=True, momentum_compensation=True,
                                       contact_touchdown_theta=0.8, force_difference_gain_m_per_ns=3e-4,
-                                      stance_feedback=True)).validate()
+                                      stance_feedback=True),
+        walk_anywhere=dataclasses.replace(base.walk_anywhere, min_swing_s=0.2, blend_short_steps=True,
+                                          max_stride_change_m=0.0)).validate()
 
 
 @dataclass
