@@ -90,12 +90,19 @@ def walk_command_from_args(args, spec):
     return extra
 
 
+INTERACTIVE_DURATION_S = 600.0
+"""``walk --interactive`` without ``--duration`` runs this long (s), or until Ctrl-C."""
+
+
 def cmd_walk(args) -> int:
     spec = model_spec(args.model)
-    duration = spec.default_duration_s if args.duration is None else args.duration
+    interactive = bool(getattr(args, "interactive", False))
+    default = INTERACTIVE_DURATION_S if interactive else spec.default_duration_s
+    duration = default if args.duration is None else args.duration
     _check_duration(duration)
-    if args.meshcat and not spec.draws:
-        raise SimregError(f"--meshcat: only with --model {' or '.join(n for n, s in MODELS.items() if s.draws)}")
+    if args.meshcat and not spec.draws and not interactive:
+        raise SimregError(f"--meshcat: only with --model {' or '.join(n for n, s in MODELS.items() if s.draws)} "
+                          "(or with --interactive: the pendulum draws its markers)")
     commanded = walk_command_from_args(args, spec)
     pushes = tuple(parse_push(text) for text in args.push)
     if pushes and not spec.takes_pushes:
@@ -106,7 +113,7 @@ def cmd_walk(args) -> int:
     out = Path(args.out)
     check_out_dir(out)
     meshcat = None
-    if spec.draws and (args.meshcat or not args.no_figures):
+    if (spec.draws and (args.meshcat or not args.no_figures)) or interactive:
         from ..viz.recording import make_meshcat
         meshcat = make_meshcat(announce=args.meshcat)
         if args.meshcat:
@@ -126,7 +133,7 @@ def cmd_walk(args) -> int:
         if not args.no_figures:
             from ..viz.figures import save_walk_figures
             written += [p.name for p in save_walk_figures(result, out)]
-            if meshcat is not None:
+            if meshcat is not None and spec.draws:
                 from ..viz.recording import save_recording
                 save_recording(meshcat, out / "recording.html")
                 written.append("recording.html")
