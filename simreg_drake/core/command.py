@@ -680,7 +680,7 @@ def advance_commanded_body(body, command: WalkCommand, dt: float) -> Pose2:
 
 def capped_lag(body, commanded_body, limits: StepLimits) -> Pose2:
     """The commanded body seen from the walk's ``body`` frame (m, m, rad), each part capped at what one
-    step can catch up (``max_stride_change_m``; half of ``max_yaw_rad``): the velocity mode's ``lag``."""
+    step can catch up (``max_stride_change_m``; ``max_yaw_rad``): the velocity mode's ``lag``."""
     rel = relative_pose(body, commanded_body)
     d, a = limits.max_stride_change_m, limits.max_yaw_rad
     return Pose2(_clamp(rel.x, -d, d), _clamp(rel.y, -d, d), _clamp(rel.yaw, -a, a))

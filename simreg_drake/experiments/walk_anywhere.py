@@ -98,11 +98,12 @@ def segment_means(result, t0: float, t1: float) -> dict:
 
 
 def walk_metrics(result) -> dict:
-    """fell, steps, the desired ZMP's largest distance outside the real support (m), the least sole gap (m),
-    the final COM speed (m/s)."""
+    """fell (with its time, s, and reason), steps, settled, the desired ZMP's largest distance outside the real
+    support (m), the least sole gap (m), the final COM speed (m/s)."""
     g = _gaits(result)[-1]
     com = result.com_state[-1]
-    return {"fell": bool(result.fell), "steps": int(g.steps_done), "settled": g.stage == 2.0,
+    return {"fell": bool(result.fell), "fall_time_s": float(result.fall_time_s), "fall_reason": result.fall_reason,
+            "steps": int(g.steps_done), "settled": g.stage == 2.0,
             "zmp_outside_m": float(result.max_zmp_outside_support()), "min_sole_gap_m": float(min_sole_gap_m(result)),
             "final_speed_mps": float(math.hypot(com[2], com[3]))}
 

@@ -8,7 +8,7 @@ import pytest
 
 from simreg_drake.config import (FullBodyConfig, WalkAnywhereConfig, WalkConfig, did_you_mean, dump_config,
                                  load_config, load_config_text)
-from simreg_drake.core.command import StepLimits
+from simreg_drake.core.command import StepLimits, lateral_range
 from simreg_drake.core.foot_location import FootLocationParams
 from simreg_drake.core.polygon import Sole
 from simreg_drake.core.stepping import AdaptiveStepping, StepBounds
@@ -365,3 +365,115 @@ def test_step_limits_follow_the_walk_and_walk_anywhere(max_yaw_deg):
         assert getattr(limits, field) == getattr(walk, field), field
     assert (limits.max_forward_m, limits.max_backward_m, limits.stance_width_m) == (0.2, 0.1, 0.1)
     assert limits.clearance_m == 0.003
+
+
+# ----------------------------------------------------------------------------
+# walk_anywhere: the catch-up, the side step and stride change, the minimum swing, the blend, the capture lift-off
+
+
+def test_walk_anywhere_new_fields_default_to_off():
+    """max_sideways_m, max_stride_change_m 0 (a third of the stride), min_swing_s 0, catch_up on, blend off,
+    liftoff_capture_margin_m -1 (off)."""
+    w = WalkAnywhereConfig()
+    assert (w.max_sideways_m, w.max_stride_change_m, w.min_swing_s, w.catch_up, w.blend_short_steps,
+            w.liftoff_capture_margin_m) == (0.0, 0.0, 0.0, True, False, -1.0)
+
+
+@pytest.mark.parametrize("fields, field", [
+    (dict(max_sideways_m=-0.01), "max_sideways_m"),
+    (dict(max_sideways_m=0.31), "max_sideways_m"),
+    (dict(max_sideways_m=math.nan), "max_sideways_m"),
+    (dict(max_stride_change_m=-0.001), "max_stride_change_m"),
+    (dict(max_stride_change_m=0.5), "max_stride_change_m"),
+    (dict(max_stride_change_m=math.inf), "max_stride_change_m"),
+    (dict(min_swing_s=-0.1), "min_swing_s"),
+    (dict(min_swing_s=1.01), "min_swing_s"),
+    (dict(catch_up="yes"), "catch_up"),
+    (dict(catch_up=1), "catch_up"),
+    (dict(catch_up=None), "catch_up"),
+    (dict(blend_short_steps="no"), "blend_short_steps"),
+    (dict(blend_short_steps=0), "blend_short_steps"),
+    (dict(liftoff_capture_margin_m=-1.01), "liftoff_capture_margin_m"),
+    (dict(liftoff_capture_margin_m=0.11), "liftoff_capture_margin_m"),
+    (dict(liftoff_capture_margin_m=math.nan), "liftoff_capture_margin_m"),
+])
+def test_bad_new_walk_anywhere_field_is_refused_naming_it(fields, field):
+    """validate() (of WalkAnywhereConfig and of the WalkConfig holding it) names walk_anywhere.<field>."""
+    with pytest.raises(ConfigError, match=f"^walk_anywhere[.]{field}: "):
+        WalkAnywhereConfig(**fields).validate()
+    with pytest.raises(ConfigError, match=f"^walk_anywhere[.]{field}: "):
+        _wa(**fields).validate()
+
+
+@pytest.mark.parametrize("field, lo, hi", [("max_sideways_m", 0.0, 0.3), ("max_stride_change_m", 0.0, 0.3),
+                                           ("min_swing_s", 0.0, 1.0), ("liftoff_capture_margin_m", -1.0, 0.1)])
+def test_new_walk_anywhere_range_ends_are_accepted_and_named(field, lo, hi):
+    """Both ends of each range are accepted; a value beyond says the range [lo, hi]."""
+    for v in (lo, hi, 0.5 * (lo + hi)):
+        assert getattr(_wa(**{field: v}).validate().walk_anywhere, field) == v
+    with pytest.raises(ConfigError, match=rf"^walk_anywhere[.]{field}: must be in \[{lo:g}, {hi:g}\], got"):
+        _wa(**{field: hi + 0.01}).validate()
+    with pytest.raises(ConfigError, match=rf"^walk_anywhere[.]{field}: must be in \[{lo:g}, {hi:g}\], got"):
+        _wa(**{field: lo - 0.01}).validate()
+
+
+def test_new_walk_anywhere_bools_say_true_or_false():
+    """catch_up and blend_short_steps accept True and False; anything else says 'must be true or false'."""
+    for name in ("catch_up", "blend_short_steps"):
+        for v in (True, False):
+            assert getattr(_wa(**{name: v}).validate().walk_anywhere, name) is v
+        with pytest.raises(ConfigError, match=f"^walk_anywhere[.]{name}: must be true or false, got 'on'"):
+            _wa(**{name: "on"}).validate()
+
+
+@pytest.mark.parametrize("text, field", [
+    ("walk_anywhere:\n  max_sideways_m: 0.5\n", "max_sideways_m"),
+    ("walk_anywhere:\n  max_stride_change_m: -0.1\n", "max_stride_change_m"),
+    ("walk_anywhere:\n  min_swing_s: 2\n", "min_swing_s"),
+    ("walk_anywhere:\n  liftoff_capture_margin_m: 0.2\n", "liftoff_capture_margin_m"),
+    ('walk_anywhere:\n  catch_up: "yes"\n', "catch_up"),
+    ('walk_anywhere:\n  blend_short_steps: "no"\n', "blend_short_steps"),
+    ('walk_anywhere:\n  min_swing_s: "long"\n', "min_swing_s"),
+    ("walk_anywhere:\n  min_swing_s: true\n", "min_swing_s"),
+    ("walk_anywhere:\n  max_sideways_m: [0.1]\n", "max_sideways_m"),
+])
+def test_bad_new_walk_anywhere_yaml_names_the_dotted_field(text, field):
+    """Out of range or wrongly typed in YAML: ConfigError starting with walk_anywhere.<field>."""
+    with pytest.raises(ConfigError, match=f"^walk_anywhere[.]{field}"):
+        load_config_text(text)
+
+
+def test_new_walk_anywhere_fields_round_trip_through_yaml():
+    """dump_config / load_config_text keep the new fields."""
+    cfg = _wa(enabled=True, max_sideways_m=0.05, max_stride_change_m=0.04, min_swing_s=0.2, catch_up=False,
+              blend_short_steps=True, liftoff_capture_margin_m=0.01).validate()
+    assert load_config_text(dump_config(cfg)).walk_anywhere == cfg.walk_anywhere
+    partial = load_config_text("walk_anywhere:\n  min_swing_s: 0.2\n  blend_short_steps: true\n")
+    assert partial.walk_anywhere == WalkAnywhereConfig(min_swing_s=0.2, blend_short_steps=True)
+
+
+@pytest.mark.parametrize("sideways, change", [(0.05, 0.04), (0.05, 0.0), (0.0, 0.04), (0.0, 0.0), (0.3, 0.3)])
+def test_step_limits_take_max_sideways_and_stride_change_when_positive(sideways, change):
+    """step_limits(): max_sideways_m and max_stride_change_m from walk_anywhere when > 0, else a third of the stride."""
+    cfg = WalkConfig(stride_m=0.2, foot_y_m=0.05,
+                     walk_anywhere=WalkAnywhereConfig(max_sideways_m=sideways, max_stride_change_m=change)).validate()
+    limits = cfg.step_limits()
+    walk = StepLimits.for_walk(0.2, 0.05)
+    assert limits.max_sideways_m == (sideways if sideways > 0.0 else walk.max_sideways_m)
+    assert limits.max_stride_change_m == (change if change > 0.0 else walk.max_stride_change_m)
+    assert walk.max_sideways_m == walk.max_stride_change_m == pytest.approx(0.2 / 3.0)
+    for field in ("max_forward_m", "max_backward_m", "stance_width_m", "max_yaw_rad", "clearance_m"):
+        assert getattr(limits, field) == getattr(cfg.step_limits(), field)
+    assert (limits.max_forward_m, limits.max_backward_m, limits.stance_width_m) == (0.2, 0.1, 0.1)
+
+
+@pytest.mark.parametrize("offset", [0.07, 0.08, 0.1])
+def test_step_limits_carry_the_walks_inner_boundary_offset(offset):
+    """step_limits().inner_boundary_offset_m is the walk's eq. (8) y-bar offset; the planner's least lateral
+    distance at yaw 0 is then max(two half widths, offset) + clearance."""
+    cfg = WalkConfig(inner_boundary_offset_m=offset).validate()
+    limits = cfg.step_limits()
+    assert limits.inner_boundary_offset_m == offset
+    least, _ = lateral_range(0.0, 0.0, True, limits, cfg.sole)
+    assert least == pytest.approx(max(2.0 * cfg.sole_side_m, offset) + cfg.walk_anywhere.clearance_m, abs=1e-15)
+    assert WalkConfig().validate().step_limits().inner_boundary_offset_m == WalkConfig().inner_boundary_offset_m

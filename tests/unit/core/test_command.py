@@ -7,13 +7,14 @@ import pytest
 
 from simreg_drake.config import WalkConfig
 from simreg_drake.core.command import (GOAL, VELOCITY, WALK_COMMAND_SIZE, StepLimits, StepPlan, TimedCommand,
-                                       WalkCommand, attach_option_values, body_frame, braking_stride, clamp_landing,
-                                       clamp_landing_yaw, command_at, command_schedule, foot_slot, goal_facing,
-                                       goal_reached, goal_strategy, lateral_range, parse_command, parse_goal,
-                                       plan_goal_step, plan_step, plan_velocity_step, previous_stride,
-                                       step_duration, yaw_limit)
-from simreg_drake.core.heading import (Pose2, angle_difference, disjoint_lateral_offset, feet_heading,
-                                       relative_pose, rotated_sole_polygon, separating_gap, to_heading)
+                                       WalkCommand, advance_commanded_body, attach_option_values, body_frame,
+                                       braking_stride, capped_lag, clamp_landing, clamp_landing_yaw, command_at,
+                                       command_schedule, foot_slot, goal_facing, goal_reached, goal_strategy,
+                                       lateral_range, parse_command, parse_goal, plan_goal_step, plan_step,
+                                       plan_velocity_step, previous_stride, step_duration, yaw_limit)
+from simreg_drake.core.heading import (Pose2, angle_difference, compose, disjoint_lateral_offset,
+                                       feet_heading, inner_boundary_offset, relative_pose, rotated_sole_polygon,
+                                       separating_gap, to_heading)
 from simreg_drake.errors import ConfigError
 
 CFG = WalkConfig().validate()
@@ -376,3 +377,214 @@ def test_lateral_range_grows_with_the_yaw():
     least, most = lateral_range(20 * DEG, 0.0, True, LIMITS, SOLE)
     assert least == pytest.approx(disjoint_lateral_offset(20 * DEG, SOLE, 1.0) + LIMITS.clearance_m)
     assert most == pytest.approx(LIMITS.stance_width_m + LIMITS.max_sideways_m)
+
+
+# ----------------------------------------------------------------------------
+# the commanded body of the velocity mode's catch-up, and the planner's lag
+
+
+def test_advance_commanded_body_straight_moves_v_dt_along_the_heading():
+    """wz = 0: the body moves (vx, vy) dt in its own heading frame, its yaw unchanged."""
+    body = Pose2(0.2, -0.1, 0.6)
+    ahead = advance_commanded_body(body, WalkCommand.velocity(0.3), 0.5)
+    assert tuple(ahead) == pytest.approx((0.2 + 0.15 * math.cos(0.6), -0.1 + 0.15 * math.sin(0.6), 0.6), abs=1e-15)
+    assert ahead.yaw == 0.6
+    both = advance_commanded_body(body, WalkCommand.velocity(0.3, 0.1), 0.5)
+    c, s = math.cos(0.6), math.sin(0.6)
+    assert tuple(both) == pytest.approx((0.2 + 0.5 * (0.3 * c - 0.1 * s), -0.1 + 0.5 * (0.3 * s + 0.1 * c), 0.6),
+                                        abs=1e-15)
+    back = advance_commanded_body(Pose2(0.0, 0.0, math.pi / 2), WalkCommand.velocity(-0.2), 1.0)
+    assert tuple(back) == pytest.approx((0.0, -0.2, math.pi / 2), abs=1e-15)
+
+
+@pytest.mark.parametrize("vx, vy, wz", [(0.2, 0.0, 0.5), (0.2, -0.1, 0.5), (0.0, 0.1, -0.8), (0.3, 0.05, 2.0)])
+def test_advance_commanded_body_turning_ends_on_the_arc(vx, vy, wz):
+    """wz != 0: the end point is the integral of R(wz t) v over dt (an arc of radius |v| / |wz|), yaw + wz dt."""
+    body, dt = Pose2(1.0, 2.0, 0.3), 1.2
+    a = wz * dt
+    du = (math.sin(a) * vx - (1.0 - math.cos(a)) * vy) / wz
+    dw = ((1.0 - math.cos(a)) * vx + math.sin(a) * vy) / wz
+    c, s = math.cos(0.3), math.sin(0.3)
+    end = advance_commanded_body(body, WalkCommand.velocity(vx, vy, wz), dt)
+    assert tuple(end) == pytest.approx((1.0 + c * du - s * dw, 2.0 + s * du + c * dw, 0.3 + a), abs=1e-14)
+    # On the circle around the turn's centre, at the radius |v| / |wz|.
+    cx, cy = 1.0 + (c * -vy - s * vx) / wz, 2.0 + (s * -vy + c * vx) / wz
+    radius = math.hypot(vx, vy) / abs(wz)
+    assert math.hypot(end.x - cx, end.y - cy) == pytest.approx(radius, rel=1e-12)
+    assert math.hypot(body.x - cx, body.y - cy) == pytest.approx(radius, rel=1e-12)
+    # n ticks of dt / n compose into the one arc of dt (a constant command's flow).
+    tick = body
+    for _ in range(40):
+        tick = advance_commanded_body(tick, WalkCommand.velocity(vx, vy, wz), dt / 40)
+    assert tuple(tick) == pytest.approx(tuple(end), abs=1e-12)
+
+
+def test_advance_commanded_body_wraps_the_yaw_and_zero_is_unchanged():
+    """The yaw is wrapped into [-pi, pi); a zero command (or dt = 0) leaves the body exactly where it is."""
+    turned = advance_commanded_body(Pose2(0.0, 0.0, 3.0), WalkCommand.velocity(0.0, 0.0, 1.0), 0.5)
+    assert turned.yaw == pytest.approx(3.5 - 2.0 * math.pi, abs=1e-15)
+    assert (turned.x, turned.y) == (0.0, 0.0)
+    body = Pose2(0.37, -1.2, -2.1)
+    assert advance_commanded_body(body, WalkCommand.stand(), 0.4) == body
+    assert advance_commanded_body(body, WalkCommand.velocity(0.0, 0.0, 0.0), 10.0) == body
+    assert advance_commanded_body(body, WalkCommand.velocity(0.4, 0.1, 0.3), 0.0) == body
+
+
+def test_capped_lag_is_the_relative_pose_in_the_body_frame():
+    """Within the caps the lag is the commanded body's pose relative to the walk's body (u, w, yaw)."""
+    body = Pose2(0.5, 0.2, math.pi / 2)
+    lag = capped_lag(body, (0.5 + 0.02, 0.2 + 0.03, math.pi / 2 + 0.1), LIMITS)
+    # Facing +y: a world +y offset is ahead (u), a world +x offset to the right (w < 0).
+    assert tuple(lag) == pytest.approx((0.03, -0.02, 0.1), abs=1e-15)
+    assert capped_lag(body, body, LIMITS) == pytest.approx((0.0, 0.0, 0.0), abs=0.0)
+    # A whole turn more is no lag in yaw.
+    assert capped_lag(body, (0.5, 0.2, math.pi / 2 + 2.0 * math.pi + 0.1), LIMITS).yaw == pytest.approx(0.1)
+
+
+def test_capped_lag_caps_each_part():
+    """Each part is capped on its own: u and w at +-max_stride_change_m, the yaw at +-max_yaw_rad."""
+    d, a = LIMITS.max_stride_change_m, LIMITS.max_yaw_rad
+    body = Pose2(-0.3, 0.1, 0.4)
+    far = compose(body, 0.5, -0.4, 1.0)
+    assert tuple(capped_lag(body, far, LIMITS)) == pytest.approx((d, -d, a), abs=1e-15)
+    behind = compose(body, -0.5, 0.4, -1.0)
+    assert tuple(capped_lag(body, behind, LIMITS)) == pytest.approx((-d, d, -a), abs=1e-15)
+    mixed = compose(body, 0.04, 0.3, -0.2)  # only w beyond its cap
+    assert tuple(capped_lag(body, mixed, LIMITS)) == pytest.approx((0.04, d, -0.2), abs=1e-15)
+    small = LIMITS._replace(max_stride_change_m=0.01, max_yaw_rad=0.05)
+    assert tuple(capped_lag(body, mixed, small)) == pytest.approx((0.01, 0.01, -0.05), abs=1e-15)
+
+
+STEADY_LEFT, STEADY_RIGHT = Pose2(0.3, 0.045, 0.0), Pose2(0.0, -0.045, 0.0)  # after a 0.3 m step, right to kick
+
+
+@pytest.mark.parametrize("lag_u, stride", [(0.05, 0.25), (0.1, 0.3), (-0.05, 0.2), (-0.08, 0.2), (0.2, 0.3)])
+def test_velocity_step_forward_lag_lengthens_the_step_within_the_limits(lag_u, stride):
+    """0.5 m/s over 0.4 s (s = 0.2 m) plus a forward lag: s = 0.2 + lag, held to max_forward_m (0.3) and to
+    the last step's 0.3 m -+ max_stride_change_m (0.1)."""
+    no_lag = plan_velocity_step(STEADY_LEFT, STEADY_RIGHT, False, WalkCommand.velocity(0.5), 0.4, LIMITS, SOLE)
+    assert no_lag.stride_u_m == pytest.approx(0.2)
+    plan = plan_velocity_step(STEADY_LEFT, STEADY_RIGHT, False, WalkCommand.velocity(0.5), 0.4, LIMITS, SOLE,
+                              lag=(lag_u, 0.0, 0.0))
+    assert plan.step == 1.0
+    assert plan.stride_u_m == pytest.approx(stride, abs=1e-12)
+    assert plan.landing_u_m == pytest.approx(stride, abs=1e-12)  # the same yaw: the landing moves with the body
+    assert (plan.stride_w_m, plan.landing_w_m, plan.landing_yaw_rad) == pytest.approx((0.0, -0.09, 0.0), abs=1e-15)
+
+
+def test_velocity_step_lateral_lag_moves_the_landing_across():
+    """A small lateral lag toward the pivot (a trailing step) moves the landing and s across by the lag."""
+    plan = plan_velocity_step(STEADY_LEFT, STEADY_RIGHT, False, WalkCommand.velocity(0.5), 0.4, LIMITS, SOLE,
+                              lag=(0.0, 0.01, 0.0))
+    assert (plan.stride_u_m, plan.stride_w_m) == pytest.approx((0.2, 0.01), abs=1e-12)
+    assert plan.landing_w_m == pytest.approx(-0.08, abs=1e-12)
+
+
+@pytest.mark.parametrize("pivot, kicking, kicking_left, command, last", [
+    (STEADY_LEFT, STEADY_RIGHT, False, WalkCommand.velocity(0.5), 0.4),
+    (Pose2(0.0, 0.045, 0.0), Pose2(0.0, -0.045, 0.0), False, WalkCommand.velocity(0.75), 0.0),
+    (Pose2(0.0, -0.045, 0.0), Pose2(0.0, 0.045, 0.0), True, WalkCommand.velocity(0.0, 0.0, 0.6), 0.35),
+    (Pose2(0.1, 0.2, 0.7), Pose2(0.05, 0.1, 0.65), True, WalkCommand.velocity(0.1, 0.05, -0.3), 0.5),
+    (Pose2(0.0, -0.045, 0.0), Pose2(0.0, 0.045, 0.0), True, WalkCommand.velocity(0.0, 0.3), 0.4),
+    (Pose2(0.3, -0.045, 0.0), Pose2(0.0, 0.045, 0.0), True, WalkCommand.stand(), 0.4),
+])
+def test_velocity_step_zero_lag_is_the_call_without_lag(pivot, kicking, kicking_left, command, last):
+    """lag = (0, 0, 0) plans exactly (==) the step of the call without a lag, and plan_step passes it on."""
+    plain = plan_velocity_step(pivot, kicking, kicking_left, command, last, LIMITS, SOLE)
+    assert plan_velocity_step(pivot, kicking, kicking_left, command, last, LIMITS, SOLE, lag=(0.0, 0.0, 0.0)) == plain
+    assert plan_velocity_step(pivot, kicking, kicking_left, command, last, LIMITS, SOLE,
+                              lag=Pose2(0.0, 0.0, 0.0)) == plain
+    assert plan_step(pivot, kicking, kicking_left, command, last, LIMITS, SOLE, (0.0, 0.0, 0.0)) == plain
+
+
+def test_plan_step_passes_the_lag_in_velocity_mode_only():
+    """plan_step: a velocity command's plan takes the lag; a goal's and a stop's ignore it."""
+    lag = (0.05, 0.0, 0.1)
+    pivot, kick = Pose2(0.0, 0.045, 0.0), Pose2(0.0, -0.045, 0.0)
+    v = WalkCommand.velocity(0.2)
+    assert plan_step(pivot, kick, False, v, 0.4, LIMITS, SOLE, lag) == plan_velocity_step(
+        pivot, kick, False, v, 0.4, LIMITS, SOLE, lag=lag)
+    assert plan_step(pivot, kick, False, v, 0.4, LIMITS, SOLE, lag) != plan_step(pivot, kick, False, v, 0.4,
+                                                                                  LIMITS, SOLE)
+    goal = WalkCommand.goal(1.0, 0.0, 0.0)
+    assert plan_step(pivot, kick, False, goal, 0.4, LIMITS, SOLE, lag) == plan_step(pivot, kick, False, goal, 0.4,
+                                                                                     LIMITS, SOLE)
+    stop = WalkCommand.stand()
+    assert plan_step(STEADY_LEFT, STEADY_RIGHT, False, stop, 0.4, LIMITS, SOLE, lag) == plan_step(
+        STEADY_LEFT, STEADY_RIGHT, False, stop, 0.4, LIMITS, SOLE)
+
+
+@pytest.mark.parametrize("wz, lag_yaw, expected", [
+    (0.25, 0.1, 0.2),        # wz T = 0.1 rad, plus 0.1
+    (0.25, -0.1, 0.0),       # the lag takes the turn back out
+    (-0.5, -0.1, -0.3),
+    (1.0, 0.5, 30 * DEG),    # 0.9 rad: held to max_yaw_rad in place
+    (0.0, 0.15, 0.15),       # a yaw lag alone turns
+])
+def test_velocity_step_yaw_lag_adds_turn_within_clamp_landing_yaw(wz, lag_yaw, expected):
+    """Turning in place for T = 0.4 s: the landing yaw is clamp_landing_yaw(wz T + lag yaw, ...)."""
+    pivot, kick = Pose2(0.0, -0.045, 0.0), Pose2(0.0, 0.045, 0.0)
+    plan = plan_velocity_step(pivot, kick, True, WalkCommand.velocity(0.0, 0.0, wz) if wz else
+                              WalkCommand(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0), 0.4, LIMITS, SOLE,
+                              lag=(0.0, 0.0, lag_yaw))
+    assert plan.step == 1.0
+    assert plan.landing_yaw_rad == pytest.approx(expected, abs=1e-12)
+    assert plan.landing_yaw_rad == pytest.approx(clamp_landing_yaw(wz * 0.4 + lag_yaw, 0.0, LIMITS, 0.0), abs=1e-12)
+    if abs(expected) <= 0.3:  # a turn in place (at 30 deg the soles' clearance moves the landing out)
+        assert (plan.stride_u_m, plan.stride_w_m) == pytest.approx((0.0, 0.0), abs=1e-12)
+    _within_limits(pivot, plan.landing_pose(pivot), kick, True, LIMITS, SOLE)
+
+
+def test_velocity_step_yaw_lag_is_limited_by_the_stride():
+    """With a full forward step the yaw (wz T + lag) is held to yaw_fraction_at_full_stride of max_yaw_rad."""
+    plan = plan_velocity_step(STEADY_LEFT, STEADY_RIGHT, False, WalkCommand.velocity(0.75, 0.0, 0.25), 0.4,
+                              LIMITS_ANY_CHANGE, SOLE, lag=(0.0, 0.0, 0.4))
+    assert plan.landing_yaw_rad == pytest.approx(clamp_landing_yaw(0.5, 0.0, LIMITS, 0.3), abs=1e-12)
+    assert plan.landing_yaw_rad <= 0.5 * LIMITS.max_yaw_rad + 1e-12
+
+
+# ----------------------------------------------------------------------------
+# StepLimits.inner_boundary_offset_m: the planner keeps landings beyond eq. (8)'s y-bar
+
+
+@pytest.mark.parametrize("kicking_left", [True, False])
+@pytest.mark.parametrize("landing_yaw, kick0_yaw", [(0.0, 0.0), (20 * DEG, 0.0), (-15 * DEG, 10 * DEG),
+                                                    (0.0, -25 * DEG), (30 * DEG, 30 * DEG)])
+@pytest.mark.parametrize("base", [0.0, 0.05, 0.07, 0.085, 0.25])
+def test_lateral_range_least_is_beyond_the_inner_boundary(kicking_left, landing_yaw, kick0_yaw, base):
+    """least = max(disjoint offsets, inner_boundary_offset(base, yaws)) + clearance; most = max(least, w + side)."""
+    limits = LIMITS._replace(inner_boundary_offset_m=base)
+    side = 1.0 if kicking_left else -1.0
+    yaws = (landing_yaw, kick0_yaw) if kicking_left else (-landing_yaw, -kick0_yaw)  # mirrored for the right
+    disjoint = max(disjoint_lateral_offset(yaws[0], SOLE, side), disjoint_lateral_offset(yaws[1], SOLE, side))
+    boundary = inner_boundary_offset(base, yaws, SOLE, side) if base > 0.0 else 0.0
+    least, most = lateral_range(yaws[0], yaws[1], kicking_left, limits, SOLE)
+    assert least == pytest.approx(max(disjoint, boundary) + limits.clearance_m, abs=1e-15)
+    assert most == pytest.approx(max(least, limits.stance_width_m + limits.max_sideways_m), abs=1e-15)
+    # The boundary in closed form: base grown by side_m (cos a - 1) + (heel or toe) |sin a| (the heel swings
+    # inward when the sole turns toward the kicking side, the toe when away), the most over the two yaws.
+    if base > 0.0:
+        grow = max(SOLE.side_m * (math.cos(y) - 1.0) + (SOLE.heel_m if side * y > 0 else SOLE.toe_m) * abs(math.sin(y))
+                   for y in yaws)
+        assert boundary == pytest.approx(base + max(grow, 0.0), abs=1e-15)
+    # 0 keeps the old value; the paper's two half widths (0.07 m) add nothing either.
+    old = lateral_range(yaws[0], yaws[1], kicking_left, LIMITS, SOLE)
+    assert old[0] == pytest.approx(disjoint + LIMITS.clearance_m, abs=1e-15)
+    if base in (0.0, 0.05, 0.07):
+        assert least == pytest.approx(old[0], abs=1e-15)
+    if base > 0.07 + 1e-9:
+        assert least == pytest.approx(boundary + limits.clearance_m, abs=1e-15) and least > old[0]
+
+
+def test_lateral_range_inner_boundary_at_yaw_zero_and_beyond_the_reach():
+    """At yaw 0 an offset of 8 cm gives least = 0.082 m; one beyond the reach makes most = least."""
+    limits = LIMITS._replace(inner_boundary_offset_m=0.08)
+    assert lateral_range(0.0, 0.0, True, limits, SOLE) == pytest.approx((0.082, 0.19), abs=1e-15)
+    assert lateral_range(0.0, 0.0, False, limits, SOLE) == pytest.approx((0.082, 0.19), abs=1e-15)
+    assert lateral_range(0.0, 0.0, True, LIMITS, SOLE) == pytest.approx((0.072, 0.19), abs=1e-15)
+    wide = LIMITS._replace(inner_boundary_offset_m=0.25)
+    assert lateral_range(0.0, 0.0, True, wide, SOLE) == pytest.approx((0.252, 0.252), abs=1e-15)
+    # The planner lands a square-up step there: beside the pivot, at least the offset away.
+    plan = plan_velocity_step(Pose2(0.0, -0.045, 0.0), Pose2(0.0, 0.045, 0.0), True, WalkCommand.velocity(0.1),
+                              0.4, limits, SOLE)
+    assert plan.landing_w_m >= 0.082 - 1e-15

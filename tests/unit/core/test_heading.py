@@ -15,8 +15,8 @@ from simreg_drake.core.heading import (Pose2, angle_difference, arc_displacement
                                        polygons_overlap, pose_distance, pose_swing_progress, posed_support_edges,
                                        posed_support_region, realigned_foot_target, realigned_reference,
                                        relative_pose, rotate, rotated_sole_edges, rotated_sole_polygon,
-                                       rotation_matrix, separating_gap, sole_corners, to_heading, to_world,
-                                       wrap_angle)
+                                       rotation_matrix, separating_gap, sole_corners, timed_swing_progress, to_heading,
+                                       to_world, wrap_angle)
 from simreg_drake.core.polygon import Sole, inside_edges, project_edges, sole_edges, sole_polygon
 from simreg_drake.core.swing import landing_radius, swing_progress
 
@@ -280,3 +280,29 @@ def test_pose_swing_progress_reduces_to_eq_10():
     assert pose_swing_progress((0.0, 0.0, math.radians(10)), (0.0, 0.0, 0.0), turn, 0.05) == pytest.approx(0.5)
     assert pose_swing_progress((0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), 0.05) == 1.0
     assert pose_distance((0, 0, 0), (0.03, 0.04, 0.0), 0.05) == pytest.approx(0.05)
+
+
+@pytest.mark.parametrize("theta, elapsed, min_swing, expected", [
+    (0.8, 0.05, 0.2, 0.25),    # the clock holds it: 0.05 / 0.2
+    (0.1, 0.05, 0.2, 0.1),     # theta below the elapsed fraction: theta
+    (1.0, 0.2, 0.2, 1.0),      # the minimum swing over: theta
+    (1.0, 0.5, 0.2, 1.0),      # long after: theta (never above it)
+    (0.6, 0.3, 0.2, 0.6),
+    (1.0, 0.0, 0.2, 0.0),      # at lift-off: 0
+    (0.9, -0.01, 0.2, 0.0),    # before lift-off (negative elapsed): 0, never negative
+    (0.7, 0.1, 0.0, 0.7),      # no minimum swing: theta unchanged
+    (0.7, -5.0, 0.0, 0.7),
+    (0.3, 0.1, -1.0, 0.3),     # a negative minimum counts as none
+])
+def test_timed_swing_progress_is_theta_held_to_the_elapsed_fraction(theta, elapsed, min_swing, expected):
+    """timed_swing_progress = min(theta, max(elapsed, 0) / min_swing); theta itself with min_swing_s <= 0."""
+    assert timed_swing_progress(theta, elapsed, min_swing) == pytest.approx(expected, abs=1e-15)
+
+
+def test_timed_swing_progress_rises_linearly_then_follows_theta():
+    """Over a swing with theta = 1 from the start, theta rises as t / min_swing to 1 and stays there."""
+    values = [timed_swing_progress(1.0, 0.01 * i, 0.2) for i in range(31)]
+    for i, v in enumerate(values):
+        assert v == pytest.approx(min(1.0, 0.01 * i / 0.2), abs=1e-15)
+    assert all(b >= a for a, b in zip(values, values[1:]))
+    assert timed_swing_progress(0.42, 123.0, 0.0) == 0.42  # exactly theta without a minimum
