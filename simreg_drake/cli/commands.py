@@ -8,6 +8,7 @@ import time
 from pathlib import Path
 
 from ..config import WalkConfig, dump_config, load_config
+from ..core.command import command_schedule
 from ..core.push import parse_push
 from ..errors import ConfigError, IkUnreachableWarning, SimregError
 from ..models.registry import CONTROLLERS, MODELS, model_spec
@@ -61,12 +62,48 @@ def config_from_args(args, spec, base: WalkConfig | None = None) -> WalkConfig:
         raise
 
 
+def takes_commands(spec) -> bool:
+    """Whether a model's runner takes ``walk_command=`` and ``interactive=`` (``spec.takes_commands``)."""
+    return bool(getattr(spec, "takes_commands", False))
+
+
+def walk_command_from_args(args, spec):
+    """The keywords walk-anywhere adds to ``spec.run``: ``walk_command`` (the ``--goal`` WalkCommand or the
+    ``--command`` schedule of TimedCommand s) and ``interactive``, each only when given (so the paper's walk
+    calls every runner as before); SimregError naming the option when the model takes no commands."""
+    if getattr(args, "goal", None) is not None and getattr(args, "commands", None):
+        raise SimregError("--goal: not with --command (a goal or a velocity schedule, not both)")
+    interactive = bool(getattr(args, "interactive", False))
+    if interactive and not args.meshcat:
+        raise SimregError("--interactive: needs --meshcat (the controls are Meshcat's)")
+    extra = {}
+    if getattr(args, "goal", None) is not None:
+        option, extra["walk_command"] = "--goal", args.goal
+    elif getattr(args, "commands", None):
+        option, extra["walk_command"] = "--command", command_schedule(args.commands)
+    if interactive:
+        option, extra["interactive"] = ("--interactive" if not extra else option), True
+    if extra and not takes_commands(spec):
+        takers = [n for n, s in MODELS.items() if takes_commands(s)]
+        raise SimregError(f"{option}: not with --model {spec.name} (it takes no walk commands); "
+                          + (f"use --model {' or '.join(takers)}" if takers else "no model takes walk commands yet"))
+    return extra
+
+
+INTERACTIVE_DURATION_S = 600.0
+"""``walk --interactive`` without ``--duration`` runs this long (s), or until Ctrl-C."""
+
+
 def cmd_walk(args) -> int:
     spec = model_spec(args.model)
-    duration = spec.default_duration_s if args.duration is None else args.duration
+    interactive = bool(getattr(args, "interactive", False))
+    default = INTERACTIVE_DURATION_S if interactive else spec.default_duration_s
+    duration = default if args.duration is None else args.duration
     _check_duration(duration)
-    if args.meshcat and not spec.draws:
-        raise SimregError(f"--meshcat: only with --model {' or '.join(n for n, s in MODELS.items() if s.draws)}")
+    if args.meshcat and not spec.draws and not interactive:
+        raise SimregError(f"--meshcat: only with --model {' or '.join(n for n, s in MODELS.items() if s.draws)} "
+                          "(or with --interactive: the pendulum draws its markers)")
+    commanded = walk_command_from_args(args, spec)
     pushes = tuple(parse_push(text) for text in args.push)
     if pushes and not spec.takes_pushes:
         raise SimregError(f"--push: not with --model {spec.name} (a kinematic replay); push --model "
@@ -76,7 +113,7 @@ def cmd_walk(args) -> int:
     out = Path(args.out)
     check_out_dir(out)
     meshcat = None
-    if spec.draws and (args.meshcat or not args.no_figures):
+    if (spec.draws and (args.meshcat or not args.no_figures)) or interactive:
         from ..viz.recording import make_meshcat
         meshcat = make_meshcat(announce=args.meshcat)
         if args.meshcat:
@@ -85,7 +122,8 @@ def cmd_walk(args) -> int:
     with warnings.catch_warnings(record=True) as caught, Progress(duration, "simulating", "s") as progress:
         warnings.simplefilter("always", IkUnreachableWarning)
         result = spec.run(cfg, duration, meshcat=meshcat, progress=progress,
-                          realtime_rate=1.0 if args.meshcat else None, pushes=pushes, controller=args.controller)
+                          realtime_rate=1.0 if args.meshcat else None, pushes=pushes, controller=args.controller,
+                          **commanded)
     for w in caught:
         if issubclass(w.category, IkUnreachableWarning):
             print(f"simreg-drake: warning: {w.message}", file=sys.stderr)
@@ -95,7 +133,7 @@ def cmd_walk(args) -> int:
         if not args.no_figures:
             from ..viz.figures import save_walk_figures
             written += [p.name for p in save_walk_figures(result, out)]
-            if meshcat is not None:
+            if meshcat is not None and spec.draws:
                 from ..viz.recording import save_recording
                 save_recording(meshcat, out / "recording.html")
                 written.append("recording.html")

@@ -66,7 +66,9 @@ from ..sim.results import FullBodyResult, WalkResult
 from ..sim.run import simulate_walking
 from ..viz.markers import PushArrow, WalkMarkers, connect_walk_markers
 from ..viz.recording import recording, set_walk_camera, visualizer_params
-from .controller import LOGGED_PORTS, add_walking_controller, controller_outputs, initialize_feet
+from .controller import (add_goal_marker, add_live_panel, add_panel_pushes, add_walking_controller,
+                         command_source, commanded_config, connect_walk_command, controller_outputs, initialize_feet,
+                         logged_ports)
 from .mighty_replay import (IK_RESIDUAL_LOGGED_PORTS, ik_observer_for, mighty_walk_config, validate_mighty_config,
                             walk_length_m)
 
@@ -122,6 +124,12 @@ def mighty_dynamic_walk_config() -> WalkConfig:
     * adaptive stepping's landing circle grows only once the capture point
       runs 2 cm beyond the nominal landing point (``capture_margin_m``
       -0.02): this walk lands its feet up to 9 mm behind the capture point.
+    * walk-anywhere (``walk_anywhere``): a swing lasts at least 0.2 s and
+      the lateral reference moves toward the landing foot over every swing
+      (a short side step landing 0.1 s after it lifted, with the reference
+      jumping at touchdown, left the COM behind and the sideways walk fell
+      at its fifth step); the body's move changes by a third of the stride
+      a step.
 
     The paper's gait parameters (r, poles) are kept.  It stands, walks its
     20 steps and stops, every landing within 5 mm of its footprint
@@ -134,7 +142,9 @@ def mighty_dynamic_walk_config() -> WalkConfig:
         foot_max_accel_mps2=3.0, land_on_circle=False, observer_bandwidth_radps=1.5, capture_margin_m=-0.02,
         full_body=dataclasses.replace(base.full_body, feedforward=True, momentum_compensation=True,
                                       contact_touchdown_theta=0.8, force_difference_gain_m_per_ns=3e-4,
-                                      stance_feedback=True)).validate()
+                                      stance_feedback=True),
+        walk_anywhere=dataclasses.replace(base.walk_anywhere, min_swing_s=0.2, blend_short_steps=True,
+                                          max_stride_change_m=0.0)).validate()
 
 
 @dataclass
@@ -165,7 +175,8 @@ class FullBodyDiagram(WalkingDiagram):
 def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = None, *,
                                  log_period_s: float | None = None, with_loggers: bool = True,
                                  controller: str = "simreg", schedule=None,
-                                 horizon_s: float | None = None) -> FullBodyDiagram:
+                                 horizon_s: float | None = None, walk_command=None,
+                                 interactive: bool = False) -> FullBodyDiagram:
     """The controller of Fig. 8 walking mighty's MultibodyPlant (see the module docstring).
 
     Systems: ``plant`` (MultibodyPlant, discrete ``full_body.time_step_s``),
@@ -186,9 +197,15 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
     ``push_force`` (:class:`~simreg_drake.plants.push.PushSpatialForce`)
     pushes the torso at its centre of mass through the plant's applied
     spatial force input; set the pushes per context
-    (``simulate_walking(..., pushes=...)``).
+    (``simulate_walking(..., pushes=...)``).  ``walk_command``: walk-anywhere's command or source (simreg
+    only), as for :func:`~simreg_drake.models.pendulum.build_walking_diagram`; the IK turns the soles by the
+    swing foot's ``foot_yaws``.  ``interactive`` (needs ``meshcat``): the live panel is the source, its push
+    buttons push the torso.
     """
     validate_mighty_config(config)
+    if (walk_command is not None or interactive) and controller != "simreg":
+        raise ConfigError(f"walk_command: only the simreg controller walks on command, not {controller!r}")
+    config = commanded_config(config, True if interactive else walk_command)
     fb = config.full_body
     builder = DiagramBuilder()
     plant, scene_graph, instance = add_mighty_dynamic_plant(builder, fb, config.mighty_urdf)
@@ -219,6 +236,10 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
                                          contact_touchdown_theta=fb.contact_touchdown_theta)
         # The transitions read the grounded feet from contact (full_body.contact_touchdown_theta).
         builder.Connect(sensor.foot_contact_output, systems["gait_transition"].foot_contact_input)
+        if interactive:
+            add_live_panel(builder, systems, meshcat, push)
+        else:
+            connect_walk_command(builder, systems, command_source(walk_command))
     elif controller == "zmp-preview":
         if schedule is None or horizon_s is None:
             raise ConfigError("controller zmp-preview: needs a footstep schedule and its horizon_s")
@@ -252,6 +273,8 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
         ik_feet_port = ffd.foot_positions_output
     builder.Connect(ik_feet_port, ik.foot_positions_input)
     builder.Connect(roles["support"], ik.support_input)
+    if config.walk_anywhere.enabled:
+        builder.Connect(systems["swing_foot"].foot_yaws_output, ik.foot_yaws_input)
     if feedforward is not None:
         systems["feedforward"] = feedforward
         builder.Connect(ik.mighty_positions_output, feedforward.mighty_positions_input)
@@ -286,15 +309,16 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
         if controller == "simreg":
             markers = builder.AddNamedSystem("markers", WalkMarkers(meshcat, config.sole, config.com_height_m))
             connect_walk_markers(builder, markers, systems)
+            add_goal_marker(builder, markers, walk_command)
         arrow = builder.AddNamedSystem("push_arrow", PushArrow(meshcat, torso.index(), torso.default_com()))
         builder.Connect(push.external_force_output, arrow.push_force_input)
         builder.Connect(plant.get_body_poses_output_port(), arrow.body_poses_input)
-        set_walk_camera(meshcat, walk_length_m(config), config.com_height_m)
+        set_walk_camera(meshcat, walk_length_m(config, walk_command), config.com_height_m)
 
     period = config.control_period_s if log_period_s is None else log_period_s
     # The measured COM state comes from the estimator here, not from a pendulum.
     ports = [(n, "com_estimator" if s == "plant" else s, p)
-             for n, s, p in (LOGGED_PORTS if controller == "simreg" else ZMP_PREVIEW_LOGGED_PORTS)
+             for n, s, p in (logged_ports(config) if controller == "simreg" else ZMP_PREVIEW_LOGGED_PORTS)
              + FULL_BODY_LOGGED_PORTS + IK_RESIDUAL_LOGGED_PORTS]  # the IK's pose: the plant state
     ports.append(("plant_state", plant, plant.get_state_output_port(instance)))
     ports.append(("net_actuation", plant, plant.get_net_actuation_output_port(instance)))
@@ -317,7 +341,8 @@ def nominal_schedule(config: WalkConfig, duration_s: float):
 
 def run_mighty_dynamic_walk(config: WalkConfig, duration_s: float, meshcat: Meshcat | None = None,
                             progress=None, *, record: bool = True, realtime_rate: float | None = None,
-                            pushes=(), controller: str = "simreg") -> FullBodyResult:
+                            pushes=(), controller: str = "simreg", walk_command=None,
+                            interactive: bool = False) -> FullBodyResult:
     """Simulates mighty walking in full dynamics for ``duration_s`` s (see the module docstring).
 
     Fallen when the COM leaves the desired ZMP by 0.3 m, a state is not
@@ -331,10 +356,13 @@ def run_mighty_dynamic_walk(config: WalkConfig, duration_s: float, meshcat: Mesh
         walking = build_mighty_dynamic_diagram(config, meshcat, controller=controller,
                                                schedule=nominal_schedule(config, duration_s), horizon_s=duration_s)
     else:
-        walking = build_mighty_dynamic_diagram(config, meshcat, controller=controller)
+        walking = build_mighty_dynamic_diagram(config, meshcat, controller=controller, walk_command=walk_command,
+                                               interactive=interactive)
     with recording(walking.visualizer, record):
         result = simulate_mighty_dynamic(walking, duration_s, progress, realtime_rate, pushes=pushes)
     result.controller = controller
+    if getattr(walk_command, "is_goal", False):
+        result.goal = walk_command.goal_pose
     return result
 
 
