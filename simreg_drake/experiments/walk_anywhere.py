@@ -28,7 +28,7 @@ from ..core.command import TimedCommand, WalkCommand, parse_goal
 from ..core.gait import LEFT, RIGHT, GaitState
 from ..core.heading import Pose2, angle_difference, feet_heading, rotated_sole_polygon, separating_gap, to_heading
 
-#: The goals of the issue (x m, y m, yaw deg) for the pendulum and the replay, and for the full body.
+#: The goals measured (x m, y m, yaw deg): on the pendulum and the replay, and on the full body.
 GOALS = ((1.0, 0.0, 0.0), (0.0, 0.3, 0.0), (-0.5, 0.0, 0.0), (0.6, 0.4, 90.0), (0.0, 0.0, 180.0))
 FULL_BODY_GOALS = ((0.5, 0.0, 0.0), (0.0, 0.2, 0.0), (0.3, 0.3, 90.0))
 #: The command sequence: forward 0.2 m/s for 3 s, 30 deg/s of turning for 3 s, 0.05 m/s leftward for 3 s, stop.
@@ -152,7 +152,7 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--model", action="append", choices=("pendulum", "mighty", "mighty-dynamic"),
                    help="models to measure (repeatable; default pendulum and mighty)")
-    p.add_argument("--goals", type=_goal_list, help='goals "X,Y[,YAW_DEG];..." (default: the issue\'s for the model)')
+    p.add_argument("--goals", type=_goal_list, help='goals "X,Y[,YAW_DEG];..." (default: GOALS, or FULL_BODY_GOALS on the full body)')
     p.add_argument("--no-commands", action="store_true", help="skip the command sequence")
     p.add_argument("--json", help="write every figure to this file")
     args = p.parse_args(argv)

@@ -34,7 +34,7 @@ def _assert_reached(result, cmd, position_m, yaw_deg):
 
 @pytest.mark.parametrize("goal", GOALS, ids=lambda g: f"{g[0]:g},{g[1]:g},{g[2]:g}")
 def test_pendulum_reaches_each_goal_and_stands(goal):
-    """The pendulum walks to each goal of the issue, stops within 2 cm and 5 deg, ZMP inside, soles disjoint."""
+    """The pendulum walks to each of the five test goals, stops within 2 cm and 5 deg, ZMP inside, soles disjoint."""
     cmd = _goal(*goal)
     _assert_reached(run_walk(CFG, 16.0, walk_command=cmd), cmd, 0.02, 5.0)
 
