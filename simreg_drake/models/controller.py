@@ -62,7 +62,8 @@ def add_walking_controller(builder: DiagramBuilder, config: WalkConfig, com_stat
     With ``walk_anywhere.enabled`` (docs/walk_anywhere.md) the gait
     transition is a :class:`~simreg_drake.blocks.commanded_gait.CommandedGaitTransition`
     whose ``heading`` realigns the simulated regulator, the soles' yaws get
-    their own hold and filter (``foot_yaw_hold``, ``foot_yaw_filter``), and
+    their own hold and filter (``foot_yaw_hold``, ``foot_yaw_filter``: the paper's filter, or with
+    ``foot_max_speed_mps`` a bounded trajectory of the toe's speed and acceleration), and
     a ``PassThrough`` named ``walk_command`` (8) feeds the command: connect
     a source to its input or export it.
     """
@@ -136,7 +137,15 @@ def add_walking_controller(builder: DiagramBuilder, config: WalkConfig, com_stat
     if commanded:
         s["walk_command"] = builder.AddNamedSystem("walk_command", PassThrough(WALK_COMMAND_SIZE))
         s["foot_yaw_hold"] = builder.AddNamedSystem("foot_yaw_hold", ZeroOrderHold(c.control_period_s, 2))
-        s["foot_yaw_filter"] = builder.AddNamedSystem("foot_yaw_filter", FootTargetFilter(c.filter_tau_s, 2))
+        if c.foot_max_speed_mps > 0.0:
+            # As the positions: bounded, the toe's speed and acceleration (yaw times the half length L)
+            # within the foot's.  One foot turns at a time, so bounding the (left, right) pair is per foot.
+            length = 0.5 * (c.sole_toe_m + c.sole_heel_m)
+            yaw_filter = BoundedFootTrajectory(c.control_period_s, c.foot_max_speed_mps / length,
+                                               c.foot_max_accel_mps2 / length, 2)
+        else:
+            yaw_filter = FootTargetFilter(c.filter_tau_s, 2)
+        s["foot_yaw_filter"] = builder.AddNamedSystem("foot_yaw_filter", yaw_filter)
         builder.Connect(s["walk_command"].get_output_port(), gait.walk_command_input)
         builder.Connect(gait.heading_output, reg.heading_input)
         builder.Connect(plan.foot_yaw_targets_output, s["foot_yaw_hold"].get_input_port())

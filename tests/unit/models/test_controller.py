@@ -15,6 +15,7 @@ from simreg_drake.models.controller import (COMMANDED_LOGGED_PORTS, LOGGED_PORTS
                                             controller_outputs, initialize_feet, logged_ports)
 from simreg_drake.models.mighty_dynamic import mighty_dynamic_walk_config
 from simreg_drake.sim.diagram import WalkingDiagram
+from tests.helpers.systems import update_once
 
 CFG = WalkConfig().validate()
 BLOCKS = {"simulated_regulator", "zmp_saturator", "gait_transition", "foot_planner", "foot_target_hold",
@@ -129,6 +130,24 @@ def test_commanded_controller_systems_and_wiring():
     paper, paper_diagram = _controller()
     reg0 = paper["simulated_regulator"]
     assert not reg0.heading_input.HasValue(reg0.GetMyContextFromRoot(paper_diagram.CreateDefaultContext()))
+
+
+def test_commanded_yaw_filter_is_bounded_with_the_feet():
+    """With foot_max_speed_mps the soles' yaws get a BoundedFootTrajectory: the foot's bounds over the half length."""
+    import dataclasses
+    cfg = mighty_dynamic_walk_config()
+    cfg = dataclasses.replace(cfg, walk_anywhere=dataclasses.replace(cfg.walk_anywhere, enabled=True))
+    systems, diagram = _controller(cfg)
+    yaw = systems["foot_yaw_filter"]
+    assert isinstance(yaw, BoundedFootTrajectory)
+    length = 0.5 * (cfg.sole_toe_m + cfg.sole_heel_m)
+    ctx = yaw.GetMyContextFromRoot(diagram.CreateDefaultContext())
+    yaw.foot_targets_input.FixValue(ctx, [1.0, 0.0])
+    for _ in range(3):  # from rest: the yaw rate grows by the toe's acceleration bound over L each tick
+        update_once(yaw, ctx)
+    rate = ctx.get_discrete_state(1).CopyToVector()
+    assert abs(rate[0] - 3 * cfg.control_period_s * cfg.foot_max_accel_mps2 / length) < 1e-9
+    assert rate[1] == 0.0
 
 
 def test_logged_ports_of_a_commanded_walk():
