@@ -158,6 +158,12 @@ class WalkAnywhereConfig:
     """Velocity mode: the steps catch up with the commanded body (the command integrated over time), up to
     what a step can make up, so a segment's mean speed follows the command instead of trailing it by the
     start-up ramp and the step a change comes late."""
+    max_yaw_rate_radps: float = 0.0
+    """With ``foot_max_speed_mps`` (the bounded swing): the swinging sole's largest yaw rate (rad/s, [0, 50]);
+    0: the foot's speed bound over the sole's half length."""
+    max_yaw_accel_radps2: float = 0.0
+    """With ``foot_max_speed_mps``: the swinging sole's largest yaw acceleration (rad/s^2, [0, 500]); 0: the
+    foot's acceleration bound over the sole's half length."""
     blend_short_steps: bool = False
     """The lateral reference of single support moves toward the landing foot over every swing (the modified
     reading's blend), not only over steps whose reference is outside the pivot sole."""
@@ -173,7 +179,8 @@ class WalkAnywhereConfig:
                              ("target_beyond", 0.0, 0.5), ("iota_deadband_m2", 0.0, 1e-3),
                              ("replan_before_theta", 0.0, 1.0), ("min_swing_s", 0.0, 1.0),
                              ("max_sideways_m", 0.0, 0.3), ("max_stride_change_m", 0.0, 0.3),
-                             ("liftoff_capture_margin_m", -1.0, 0.1)):
+                             ("liftoff_capture_margin_m", -1.0, 0.1), ("max_yaw_rate_radps", 0.0, 50.0),
+                             ("max_yaw_accel_radps2", 0.0, 500.0)):
             v = getattr(self, name)
             if not _finite(v) or not lo <= v <= hi or (name == "max_yaw_deg" and v == 0.0):
                 bracket = "(" if name == "max_yaw_deg" else "["

@@ -10,8 +10,8 @@ between the soles (the standing soles and the swinging sole's footprint
 against the pivot's; > 0: disjoint).  For the command sequence: each
 segment's mean forward and leftward speed (the COM's displacement in the
 heading frame at the segment's start over its duration), the least-squares
-slope of the COM's path over it (insensitive to the COM's sway at the two
-ends), and the mean yaw rate (the turn of the heading over it: the mean of
+slope of the COM's path and of the heading over it (insensitive to the
+COM's sway and to the step the two ends fall in), and the mean yaw rate (the turn of the heading over it: the mean of
 the standing soles' yaws, the frame of the command), and whether
 the walk ends at rest.
 """
@@ -93,8 +93,13 @@ def segment_means(result, t0: float, t1: float) -> dict:
     frame = Pose2(com[i][0], com[i][1], yaws[0])
     uw = np.array([to_heading(frame, c[0], c[1]) for c in com[i:j + 1]])
     slope_u, slope_w = np.polyfit(t[i:j + 1] - t[i], uw, 1)[0]
+    # The heading changes at touchdowns only: its slope too, so the step the segment's ends fall in does
+    # not count.
+    unwrapped = np.cumsum([0.0] + [angle_difference(b, a) for a, b in zip(yaws, yaws[1:])])
+    slope_yaw = np.polyfit(t[i:j + 1] - t[i], unwrapped, 1)[0]
     return {"forward_mps": du / dt, "leftward_mps": dw / dt, "yaw_rate_degps": math.degrees(turn / dt),
-            "forward_fit_mps": float(slope_u), "leftward_fit_mps": float(slope_w)}
+            "forward_fit_mps": float(slope_u), "leftward_fit_mps": float(slope_w),
+            "yaw_rate_fit_degps": math.degrees(float(slope_yaw))}
 
 
 def walk_metrics(result) -> dict:
@@ -175,7 +180,7 @@ def main(argv=None) -> int:
                 print(f"{model:15s} {s['t0_s']:g}-{s['t1_s']:g} s command ({vx:g} m/s, {vy:g} m/s, {wz:.0f} deg/s): "
                       f"mean forward {s['forward_mps']:.3f} m/s, leftward {s['leftward_mps']:.3f} m/s, yaw rate "
                       f"{s['yaw_rate_degps']:.1f} deg/s; fitted forward {s['forward_fit_mps']:.3f}, leftward "
-                      f"{s['leftward_fit_mps']:.3f} m/s", flush=True)
+                      f"{s['leftward_fit_mps']:.3f} m/s, yaw rate {s['yaw_rate_fit_degps']:.1f} deg/s", flush=True)
             print(f"{model:15s} commands: fell {c['fell']}, {c['steps']} steps, final speed "
                   f"{c['final_speed_mps']:.1e} m/s, least sole gap {c['min_sole_gap_m']*1e3:.1f} mm", flush=True)
     if args.json:

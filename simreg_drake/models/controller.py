@@ -138,11 +138,14 @@ def add_walking_controller(builder: DiagramBuilder, config: WalkConfig, com_stat
         s["walk_command"] = builder.AddNamedSystem("walk_command", PassThrough(WALK_COMMAND_SIZE))
         s["foot_yaw_hold"] = builder.AddNamedSystem("foot_yaw_hold", ZeroOrderHold(c.control_period_s, 2))
         if c.foot_max_speed_mps > 0.0:
-            # As the positions: bounded, the toe's speed and acceleration (yaw times the half length L)
-            # within the foot's.  One foot turns at a time, so bounding the (left, right) pair is per foot.
+            # As the positions: bounded, by walk_anywhere's yaw rate and acceleration, else the toe's speed
+            # and acceleration (yaw times the half length L) within the foot's.  One foot turns at a time,
+            # so bounding the (left, right) pair is per foot.
             length = 0.5 * (c.sole_toe_m + c.sole_heel_m)
-            yaw_filter = BoundedFootTrajectory(c.control_period_s, c.foot_max_speed_mps / length,
-                                               c.foot_max_accel_mps2 / length, 2)
+            w = c.walk_anywhere
+            yaw_filter = BoundedFootTrajectory(
+                c.control_period_s, w.max_yaw_rate_radps or c.foot_max_speed_mps / length,
+                w.max_yaw_accel_radps2 or c.foot_max_accel_mps2 / length, 2)
         else:
             yaw_filter = FootTargetFilter(c.filter_tau_s, 2)
         s["foot_yaw_filter"] = builder.AddNamedSystem("foot_yaw_filter", yaw_filter)

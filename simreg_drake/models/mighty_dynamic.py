@@ -129,7 +129,10 @@ def mighty_dynamic_walk_config() -> WalkConfig:
       (a short side step landing 0.1 s after it lifted, with the reference
       jumping at touchdown, left the COM behind and the sideways walk fell
       at its fifth step); the body's move changes by a third of the stride
-      a step.
+      a step; the swinging sole turns at most 4 rad/s, 40 rad/s^2 (at the
+      feet's bounds, 16 rad/s and 80 rad/s^2, the stance leg's rotation
+      motor, 2.8 N m, saturated after every lift-off and the turning walk
+      fell).
 
     The paper's gait parameters (r, poles) are kept.  It stands, walks its
     20 steps and stops, every landing within 5 mm of its footprint
@@ -144,7 +147,8 @@ def mighty_dynamic_walk_config() -> WalkConfig:
                                       contact_touchdown_theta=0.8, force_difference_gain_m_per_ns=3e-4,
                                       stance_feedback=True),
         walk_anywhere=dataclasses.replace(base.walk_anywhere, min_swing_s=0.2, blend_short_steps=True,
-                                          max_stride_change_m=0.0)).validate()
+                                          max_stride_change_m=0.0, max_yaw_rate_radps=4.0,
+                                          max_yaw_accel_radps2=40.0)).validate()
 
 
 @dataclass

@@ -477,3 +477,12 @@ def test_step_limits_carry_the_walks_inner_boundary_offset(offset):
     least, _ = lateral_range(0.0, 0.0, True, limits, cfg.sole)
     assert least == pytest.approx(max(2.0 * cfg.sole_side_m, offset) + cfg.walk_anywhere.clearance_m, abs=1e-15)
     assert WalkConfig().validate().step_limits().inner_boundary_offset_m == WalkConfig().inner_boundary_offset_m
+
+
+@pytest.mark.parametrize("field, bad", [("max_yaw_rate_radps", -1.0), ("max_yaw_rate_radps", 51.0),
+                                        ("max_yaw_accel_radps2", -0.5), ("max_yaw_accel_radps2", 501.0)])
+def test_walk_anywhere_yaw_rate_bounds_are_ranged(field, bad):
+    """The bounded yaw's rate and acceleration are refused out of range, naming walk_anywhere.<field>."""
+    cfg = dataclasses.replace(WalkConfig(), walk_anywhere=dataclasses.replace(WalkAnywhereConfig(), **{field: bad}))
+    with pytest.raises(ConfigError, match=f"^walk_anywhere[.]{field}"):
+        cfg.validate()

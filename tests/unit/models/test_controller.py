@@ -133,21 +133,23 @@ def test_commanded_controller_systems_and_wiring():
 
 
 def test_commanded_yaw_filter_is_bounded_with_the_feet():
-    """With foot_max_speed_mps the soles' yaws get a BoundedFootTrajectory: the foot's bounds over the half length."""
+    """With foot_max_speed_mps the soles' yaws get a BoundedFootTrajectory: walk_anywhere's yaw acceleration, or
+    (0) the foot's over the sole's half length."""
     import dataclasses
-    cfg = mighty_dynamic_walk_config()
-    cfg = dataclasses.replace(cfg, walk_anywhere=dataclasses.replace(cfg.walk_anywhere, enabled=True))
-    systems, diagram = _controller(cfg)
-    yaw = systems["foot_yaw_filter"]
-    assert isinstance(yaw, BoundedFootTrajectory)
-    length = 0.5 * (cfg.sole_toe_m + cfg.sole_heel_m)
-    ctx = yaw.GetMyContextFromRoot(diagram.CreateDefaultContext())
-    yaw.foot_targets_input.FixValue(ctx, [1.0, 0.0])
-    for _ in range(3):  # from rest: the yaw rate grows by the toe's acceleration bound over L each tick
-        update_once(yaw, ctx)
-    rate = ctx.get_discrete_state(1).CopyToVector()
-    assert abs(rate[0] - 3 * cfg.control_period_s * cfg.foot_max_accel_mps2 / length) < 1e-9
-    assert rate[1] == 0.0
+    base = mighty_dynamic_walk_config()
+    length = 0.5 * (base.sole_toe_m + base.sole_heel_m)
+    for accel, expected in ((base.walk_anywhere.max_yaw_accel_radps2, 40.0), (0.0, base.foot_max_accel_mps2 / length)):
+        cfg = dataclasses.replace(base, walk_anywhere=dataclasses.replace(
+            base.walk_anywhere, enabled=True, max_yaw_accel_radps2=accel))
+        systems, diagram = _controller(cfg)
+        yaw = systems["foot_yaw_filter"]
+        assert isinstance(yaw, BoundedFootTrajectory)
+        ctx = yaw.GetMyContextFromRoot(diagram.CreateDefaultContext())
+        yaw.foot_targets_input.FixValue(ctx, [1.0, 0.0])
+        for _ in range(3):  # from rest the yaw rate grows by the acceleration bound each tick
+            update_once(yaw, ctx)
+        rate = ctx.get_discrete_state(1).CopyToVector()
+        assert abs(rate[0] - 3 * cfg.control_period_s * expected) < 1e-9 and rate[1] == 0.0
 
 
 def test_logged_ports_of_a_commanded_walk():
