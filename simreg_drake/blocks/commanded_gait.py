@@ -146,9 +146,11 @@ class CommandedGaitTransition(LeafSystem):
         g0 = self.initial_gait_state()
         self._state_index = self.DeclareDiscreteState(BasicVector(list(g0)))
         self._support_index = self.DeclareDiscreteState(BasicVector(list(g0.support())))
-        # The commanded body (velocity mode): the command integrated over time from the COM (x, y, yaw), the
-        # COM's lag behind it at the last touchdown (u, w, yaw), and 1 while a velocity command is integrated.
-        self._body_index = self.DeclareDiscreteState(BasicVector([0.0] * 7))
+        # The commanded body (velocity mode): the command integrated over time (x, y, yaw; started at the COM,
+        # facing the feet, whenever the command changes), the walk's lag behind it taken at the last
+        # touchdown (u, w, yaw, in the body frame), 1 while a velocity command is integrated, the COM's
+        # offset across the body frame at the last touchdown (m), and the command it integrates (vx, vy, wz).
+        self._body_index = self.DeclareDiscreteState(BasicVector([0.0] * 11))
         xd = {self.xd_ticket()}
         feet = {p.ticket() for p in (self.filtered_foot_positions_input, self.filtered_foot_yaws_input,
                                      self.foot_contact_input)}
@@ -220,31 +222,33 @@ class CommandedGaitTransition(LeafSystem):
         return plan_step(g.foot_pose(p), kicking, p != LEFT, cmd, g.last_step_s, self._limits, self._sole, lag)
 
     def _next_commanded_body(self, g_new: GaitState, landed: bool, context) -> list:
-        """The commanded body's state after this tick: integrated over the period in velocity mode (started
-        on the COM, facing the pivot's yaw); at a touchdown the walk's lag behind it (the COM's forward, the
-        body frame's across), capped, in the walk's new body frame."""
+        """The commanded body's state after this tick (see the constructor's comment)."""
         cmd = WalkCommand(*self.walk_command_input.Eval(context).tolist())
-        body, lag, active = self.commanded_body(context)
+        v = context.get_discrete_state(self._body_index).get_value().tolist()
+        body, lag, active, last_w, last_cmd = Pose2(*v[0:3]), Pose2(*v[3:6]), v[6] > 0.5, v[7], v[8:11]
         if cmd.is_goal or cmd.is_stop:
-            return [0.0] * 7
+            return [0.0] * 11
         x, y = self.com_state_input.Eval(context).tolist()[0:2]
-        # Where the walk is: forward, the COM (the body frame runs half a step ahead of it at a touchdown);
-        # across, the body frame (the COM sways across it every step); its heading, the feet's.
         b = self._body(g_new)
-        here = compose(b, to_heading(b, x, y)[0], 0.0, 0.0)
+        u, w = to_heading(b, x, y)
         heading = feet_heading(g_new.foot_pose(LEFT), g_new.foot_pose(1)).yaw
-        if not active:
-            return [here.x, here.y, heading, 0.0, 0.0, 0.0, 1.0]
+        now = [cmd.vx_mps, cmd.vy_mps, cmd.wz_radps]
+        if not active or now != last_cmd:
+            # A new command starts afresh at the walk: its COM, facing the feet.
+            return [x, y, heading, 0.0, 0.0, 0.0, 1.0, w, *now]
         body = advance_commanded_body(body, cmd, self._period)
-        if landed:
-            # The position's lag in the walk's body frame, the yaw's behind the feet's heading.
-            lag = capped_lag(here, Pose2(body.x, body.y, here.yaw + angle_difference(body.yaw, heading)),
-                             self._limits)
-            # Beyond what a step can catch up the commanded body is pulled back: no debt that would run on
-            # after the command changes.
-            pulled = compose(here, lag.x, lag.y, 0.0)
-            body = Pose2(pulled.x, pulled.y, heading + lag.yaw)
-        return [*body, *lag, 1.0]
+        if not landed:
+            return [*body, *lag, 1.0, last_w, *now]
+        # Where the walk is: forward, the COM (the body frame runs half a step ahead of it at a touchdown);
+        # across, while the command walks sideways the COM too, its offset averaged over this touchdown and
+        # the last (it sways to the other side at every touchdown), else the body frame (turning, the sway
+        # is no lag); its heading, the feet's.
+        here = compose(b, u, 0.5 * (w + last_w) if cmd.vy_mps != 0.0 else 0.0, 0.0)
+        lag = capped_lag(here, Pose2(body.x, body.y, here.yaw + angle_difference(body.yaw, heading)),
+                         self._limits)
+        # Beyond what a step can catch up the commanded body is pulled back: no debt that would run on.
+        pulled = compose(here, lag.x, lag.y, 0.0)
+        return [pulled.x, pulled.y, heading + lag.yaw, *lag, 1.0, w, *now]
 
     # ------------------------------------------------------------- transition
     def _calc_transition(self, context, value):
