@@ -128,3 +128,14 @@ def test_live_panel_drives_the_walk_forward_and_pushes_it():
     assert (push.fx_n * push.duration_s, push.fy_n * push.duration_s) == pytest.approx((0.0, 1.0))
     i = int((push.t_s + push.duration_s) / CFG.control_period_s)
     assert pushed.com_state[i][3] - plain.com_state[i][3] > 0.05
+
+
+@pytest.mark.slow
+def test_full_body_turns_to_a_goal_in_contact():
+    """mighty in full dynamics walks to (0.3, 0.3, 90 deg) and stands, within 3 cm and 8 deg, soles disjoint."""
+    from simreg_drake.models.mighty_dynamic import mighty_dynamic_walk_config, run_mighty_dynamic_walk
+    cmd = _goal(0.3, 0.3, 90.0)
+    result = run_mighty_dynamic_walk(mighty_dynamic_walk_config(), 12.0, walk_command=cmd, record=False)
+    _assert_reached(result, cmd, 0.03, 8.0)
+    final = result.gait(len(result.t) - 1)
+    assert final.right_yaw == pytest.approx(math.pi / 2, abs=math.radians(8))
