@@ -139,3 +139,14 @@ def test_full_body_turns_to_a_goal_in_contact():
     _assert_reached(result, cmd, 0.03, 8.0)
     final = result.gait(len(result.t) - 1)
     assert final.right_yaw == pytest.approx(math.pi / 2, abs=math.radians(8))
+
+
+@pytest.mark.slow
+def test_replay_command_sequence_segment_means_follow_the_command():
+    """The command sequence on the replay: each segment's mean within 10 % of its command, at rest at the end."""
+    result = run_mighty_walk(mighty_walk_config(), 13.0, walk_command=COMMAND_SEQUENCE, record=False)
+    assert not result.fell
+    assert segment_means(result, 0.0, 3.0)["forward_mps"] == pytest.approx(0.2, rel=0.1)
+    assert segment_means(result, 3.0, 6.0)["yaw_rate_degps"] == pytest.approx(30.0, rel=0.1)
+    assert segment_means(result, 6.0, 9.0)["leftward_mps"] == pytest.approx(0.05, rel=0.1)
+    assert math.hypot(*result.com_state[-1][2:4]) < 1e-3 and min_sole_gap_m(result) > 0.0

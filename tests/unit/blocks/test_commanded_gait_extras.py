@@ -16,7 +16,7 @@ from tests.unit.blocks.test_commanded_gait import (AHEAD, CFG, FY, LIMITS, R, SI
                                                    lifted_right, posed, rot, state, step)
 
 T = CFG.control_period_s
-BODY = 2  # the discrete state group of the commanded body: pose (3), lag (3), active (1)
+BODY = 2  # the commanded body's discrete state group: pose (3), lag (3), active, last_w, command (vx, vy, wz)
 
 
 def make(**kwargs) -> CommandedGaitTransition:
@@ -44,23 +44,41 @@ GT = make()  # pass it to context() explicitly: context()'s default is test_comm
 
 
 # ------------------------------------------------------------------------ (a) the commanded body
+def touching_down(o, psi, t=0.3):
+    """Single support on the left pivot of stance(o, psi), the right foot filtered at its landing 0.1 m ahead."""
+    g0, left, right = stance(o, psi)
+    land = posed(o, psi, 0.1, -FY)
+    g = g0._replace(phase=SINGLE, kick0_x=right[0], kick0_y=right[1], kick0_yaw=psi, landing_x=land[0],
+                    landing_y=land[1], landing_yaw=psi, stride_u=0.1, liftoff_t=t - 0.2, t_touchdown=t - 0.4)
+    return g, left, land
+
+
+def heading_uw(psi, origin, point) -> tuple:
+    """(u, w) of a world point in the frame at ``origin`` facing ``psi`` (by hand)."""
+    return tuple(rot(psi).T @ (np.asarray(point, float) - np.asarray(origin, float)))
+
+
+def velocity_of(command) -> list:
+    return [command.vx_mps, command.vy_mps, command.wz_radps]
+
+
 @pytest.mark.parametrize("psi", [0.0, 0.5, -2.8])
 @pytest.mark.parametrize("command", [WalkCommand.velocity(0.2), WalkCommand.velocity(0.2, 0.05, 0.3),
                                      WalkCommand.velocity(0.0, 0.0, -0.6)])
 def test_commanded_body_starts_at_the_walk_and_advances_with_the_command(psi, command):
-    """Inactive (all 0) at first; one update: active at the walk (the COM's forward offset on the body frame's
-    axis, facing the feet); n more updates of T: advanced by advance_commanded_body over n T."""
+    """All 0 at first; one update: at the COM facing the feet, lag 0, last_w and the command stored; then advancing."""
     o = np.array([0.3, -0.2])
     g0, _, _ = stance(o, psi)
-    com = posed(o, psi, 0.02, 0.013)  # its lateral offset is ignored: across, the body frame counts
+    com = posed(o, psi, 0.02, 0.013)  # the body frame is at o facing psi: 2 cm ahead, 1.3 cm across it
     ctx = context(GT, g0, com=(*com, 0.1, 0.0), des=tuple(o), command=command)  # ZMP outside the pivot sole
-    assert body_state(ctx) == [0.0] * 7
+    assert body_state(ctx) == [0.0] * 11
     assert GT.commanded_body(ctx) == (Pose2(0.0, 0.0, 0.0), Pose2(0.0, 0.0, 0.0), False)
     step(GT, ctx)
+    assert body_state(ctx) == pytest.approx([*com, psi, 0.0, 0.0, 0.0, 1.0, 0.013, *velocity_of(command)], abs=1e-15)
     body, lag, active = GT.commanded_body(ctx)
-    start = posed(o, psi, 0.02, 0.0)
+    start = Pose2(*com, psi)
     assert active and tuple(lag) == (0.0, 0.0, 0.0)
-    assert tuple(body) == pytest.approx((*start, psi), abs=1e-15)
+    assert tuple(body) == pytest.approx(tuple(start), abs=1e-15)
     expected = body
     for _ in range(60):
         g = step(GT, ctx)
@@ -69,38 +87,85 @@ def test_commanded_body_starts_at_the_walk_and_advances_with_the_command(psi, co
     body, lag, active = GT.commanded_body(ctx)
     assert active and tuple(lag) == (0.0, 0.0, 0.0)
     assert tuple(body) == pytest.approx(tuple(expected), abs=1e-15)
+    assert body_state(ctx)[7:] == pytest.approx([0.013, *velocity_of(command)], abs=1e-15)  # kept while advancing
     # In closed form: one arc of the constant command over 60 T from the start.
-    assert tuple(body) == pytest.approx(tuple(advance_commanded_body(Pose2(*start, psi), command, 60 * T)),
-                                        abs=1e-12)
+    assert tuple(body) == pytest.approx(tuple(advance_commanded_body(start, command, 60 * T)), abs=1e-12)
 
 
 @pytest.mark.parametrize("off", [AHEAD, WalkCommand.stand(), WalkCommand(0.0, 0.3, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0)])
 def test_commanded_body_is_deactivated_by_a_goal_or_a_stop(off):
-    """A goal, the zero command or a velocity with stop = 1: the commanded body's state is all zeros (inactive);
-    a velocity command again starts it afresh at the walk."""
+    """A goal, the zero command or a velocity with stop = 1: all 11 floats 0; a velocity again restarts at the COM."""
     ctx = context(GT, com=(0.01, 0.0, 0.0, 0.0), command=WalkCommand.velocity(0.3, 0.0, 0.2))
     for _ in range(5):
         step(GT, ctx)
     assert GT.commanded_body(ctx)[2] and body_state(ctx)[0] > 0.01
     fix(GT, ctx, walk_command=list(off))
     step(GT, ctx)
-    assert body_state(ctx) == [0.0] * 7
+    assert body_state(ctx) == [0.0] * 11
     assert GT.commanded_body(ctx) == (Pose2(0.0, 0.0, 0.0), Pose2(0.0, 0.0, 0.0), False)
     step(GT, ctx)
-    assert body_state(ctx) == [0.0] * 7
-    fix(GT, ctx, walk_command=list(WalkCommand.velocity(0.3, 0.0, 0.2)))
+    assert body_state(ctx) == [0.0] * 11
+    fix(GT, ctx, walk_command=list(WalkCommand.velocity(0.3, 0.0, 0.2)), com_state=(0.02, -0.004, 0.0, 0.0))
     step(GT, ctx)
-    body, lag, active = GT.commanded_body(ctx)
-    assert active and tuple(body) == pytest.approx((0.01, 0.0, 0.0), abs=1e-15)  # restarted, not resumed
+    # Restarted, not resumed: at the COM, facing the feet (yaw 0); the body frame is at the origin.
+    assert body_state(ctx) == pytest.approx([0.02, -0.004, 0.0, 0.0, 0.0, 0.0, 1.0, -0.004, 0.3, 0.0, 0.2],
+                                            abs=1e-15)
 
 
 def test_commanded_body_is_not_kept_without_catch_up():
-    """catch_up=False: the commanded body stays inactive (all zeros) under a velocity command."""
+    """catch_up=False: the commanded body stays inactive (all 11 floats 0) under a velocity command."""
     gt = make(catch_up=False)
     ctx = context(gt, com=(0.01, 0.0, 0.0, 0.0), command=WalkCommand.velocity(0.3))
     for _ in range(3):
         step(gt, ctx)
-    assert body_state(ctx) == [0.0] * 7
+    assert body_state(ctx) == [0.0] * 11
+
+
+OLD = WalkCommand.velocity(0.2, 0.0, 0.1)
+
+
+@pytest.mark.parametrize("psi", [0.0, 0.5, -2.8])
+@pytest.mark.parametrize("new", [WalkCommand.velocity(0.25, 0.0, 0.1), WalkCommand.velocity(0.2, 0.03, 0.1),
+                                 WalkCommand.velocity(0.2, 0.0, -0.2)])
+def test_commanded_body_restarts_at_the_com_when_the_velocity_command_changes(psi, new):
+    """A new (vx, vy, wz): restart at (COM, feet heading), lag 0, last_w the COM's w now; the same command: advances."""
+    o = np.array([-0.4, 0.7])
+    left, right = posed(o, psi, 0.0, FY), posed(o, psi, 0.0, -FY)
+    g0 = gait(left=(*left, psi + 0.3), right=(*right, psi - 0.1))  # splayed: the feet face psi + 0.1
+    com = posed(o, psi, 0.03, -0.012)
+    b = posed(left, psi + 0.3, 0.0, -FY)  # the body frame: half the stance width right of the left pivot
+    w = heading_uw(psi + 0.3, b, com)[1]
+    old = [*posed(o, psi, 0.2, 0.05), psi + 0.4, 0.05, -0.02, 0.1, 1.0, 0.02, *velocity_of(OLD)]
+    ctx = context(GT, g0, com=(*com, 0.0, 0.0), des=tuple(o), command=new)
+    ctx.SetDiscreteState(BODY, old)
+    assert step(GT, ctx).phase == DOUBLE
+    start = [*com, psi + 0.1]
+    assert body_state(ctx) == pytest.approx([*start, 0.0, 0.0, 0.0, 1.0, w, *velocity_of(new)], abs=1e-15)
+    step(GT, ctx)  # the same command again: it advances from the new start
+    body, lag, active = GT.commanded_body(ctx)
+    assert active and tuple(lag) == (0.0, 0.0, 0.0)
+    assert tuple(body) == pytest.approx(tuple(advance_commanded_body(Pose2(*start), new, T)), abs=1e-15)
+    assert body_state(ctx)[7:] == pytest.approx([w, *velocity_of(new)], abs=1e-15)
+    # The old command unchanged (the COM elsewhere): no restart, the stored pose advances, lag and last_w kept.
+    ctx = context(GT, g0, com=(*com, 0.0, 0.0), des=tuple(o), command=OLD)
+    ctx.SetDiscreteState(BODY, old)
+    step(GT, ctx)
+    advanced = advance_commanded_body(Pose2(*old[0:3]), OLD, T)
+    assert body_state(ctx) == pytest.approx([*advanced, *old[3:]], abs=1e-15)
+
+
+def test_commanded_body_restart_on_a_new_command_wins_over_a_touchdown():
+    """A touchdown on the tick the command changes: no lag is taken, the commanded body restarts at the COM."""
+    psi, o = 0.5, np.array([0.2, 0.1])
+    g, _, land = touching_down(o, psi)
+    com = posed(o, psi, 0.06, 0.01)
+    ctx = context(GT, g, com=(*com, 0.2, 0.0), feet=[*posed(o, psi, 0.0, FY), *land], yaws=[psi, psi],
+                  command=WalkCommand.velocity(0.25, 0.0, 0.1), t=0.3)
+    ctx.SetDiscreteState(BODY, [*posed(o, psi, 0.3, 0.0), psi + 0.2, 0.02, 0.0, 0.05, 1.0, 0.0, *velocity_of(OLD)])
+    g2 = step(GT, ctx)
+    assert g2.phase == DOUBLE and g2.pivot_foot == RIGHT
+    # The new body frame is 0.1 ahead of o facing psi: the COM is 4 cm behind it and 1 cm left.
+    assert body_state(ctx) == pytest.approx([*com, psi, 0.0, 0.0, 0.0, 1.0, 0.01, 0.25, 0.0, 0.1], abs=1e-15)
 
 
 @pytest.mark.parametrize("commanded, expected_lag", [
@@ -108,39 +173,73 @@ def test_commanded_body_is_not_kept_without_catch_up():
     ((0.6, -0.3, 0.9), (LIMITS.max_stride_change_m, -LIMITS.max_stride_change_m, LIMITS.max_yaw_rad)),  # capped
 ])
 def test_commanded_body_lag_is_taken_at_the_touchdown_and_used_by_the_next_plan(commanded, expected_lag):
-    """At a touchdown: lag = capped_lag(walk, commanded body advanced by T) in the new body frame (the COM forward,
-    the body frame across, the yaw vs the feet's heading); the commanded body is pulled back to walk + lag; the
-    next lift-off plans with that lag."""
+    """vy = 0: lag = capped_lag(body frame at the COM's u, advanced body), pulled back to it; the next plan uses it."""
     vel = WalkCommand.velocity(0.25, 0.0, 0.1)
     g, _ = lifted_right()  # right foot swinging to (0.1, -FY, 0)
     ctx = context(GT, g, com=(0.06, 0.01, 0.2, 0.0), feet=[0.0, FY, g.landing_x, g.landing_y],
                   yaws=[0.0, g.landing_yaw], command=vel, t=0.3)
-    ctx.SetDiscreteState(BODY, [*commanded, 0.0, 0.0, 0.0, 1.0])
+    ctx.SetDiscreteState(BODY, [*commanded, 0.0, 0.0, 0.0, 1.0, 0.02, *velocity_of(vel)])  # last_w ignored: vy = 0
     g2 = step(GT, ctx)
     assert g2.phase == DOUBLE and g2.pivot_foot == RIGHT
     advanced = advance_commanded_body(Pose2(*commanded), vel, T)
     b = body_frame(g2.foot_pose(RIGHT), False, LIMITS.stance_width_m)  # (0.1, 0, 0): beside the new pivot
     assert tuple(b) == pytest.approx((0.1, 0.0, 0.0), abs=1e-15)
     here = Pose2(0.06, 0.0, 0.0)  # the COM's forward position on the body frame's axis; heading 0
-    lag = capped_lag(here, advanced, LIMITS)
     body, got_lag, active = GT.commanded_body(ctx)
     assert active
-    assert tuple(got_lag) == pytest.approx(tuple(lag), abs=1e-15)
+    assert tuple(got_lag) == pytest.approx(tuple(capped_lag(here, advanced, LIMITS)), abs=1e-15)
     if expected_lag is None:
         assert tuple(got_lag) == pytest.approx((advanced.x - 0.06, advanced.y, advanced.yaw), abs=1e-15)
         assert tuple(body) == pytest.approx(tuple(advanced), abs=1e-15)  # nothing to pull back
     else:
         assert tuple(got_lag) == pytest.approx(expected_lag, abs=1e-15)
         assert tuple(body) == pytest.approx(tuple(compose(here, *expected_lag)), abs=1e-15)  # pulled back
+    assert body_state(ctx)[6:] == pytest.approx([1.0, 0.01, *velocity_of(vel)], abs=1e-15)  # last_w: the COM's w
     # The next lift-off (desired ZMP in the new pivot sole) plans with that lag.
     fix(GT, ctx, desired_zmp=[g2.right_x, g2.right_y], filtered_foot_positions=[0.0, FY, g2.right_x, g2.right_y],
         filtered_foot_yaws=[0.0, g2.right_yaw])
     g3 = step(GT, ctx)
     assert g3.phase == SINGLE and g3.kicking_foot == LEFT
+    assert GT.commanded_body(ctx)[1] == got_lag  # kept until the next touchdown
     plan = plan_step(g2.foot_pose(RIGHT), g2.foot_pose(LEFT), True, vel, g2.last_step_s, LIMITS, SOLE, got_lag)
     assert plan != plan_step(g2.foot_pose(RIGHT), g2.foot_pose(LEFT), True, vel, g2.last_step_s, LIMITS, SOLE)
     land = plan.landing_pose(g2.foot_pose(RIGHT))
     np.testing.assert_allclose([g3.landing_x, g3.landing_y, g3.landing_yaw], list(land), atol=1e-15)
+
+
+@pytest.mark.parametrize("psi", [0.0, 0.5, -2.8])
+@pytest.mark.parametrize("vy", [0.0, 0.04, -0.04])
+@pytest.mark.parametrize("across", [-0.02, -0.3])  # the commanded body's offset across o: within / beyond the cap
+def test_commanded_body_lateral_lag_uses_the_mean_com_offset_only_when_walking_sideways(psi, vy, across):
+    """At a touchdown the walk's w is the mean of the COM's w now and at the last touchdown if vy != 0, else 0."""
+    o = np.array([0.2, 0.1])
+    g, _, land = touching_down(o, psi)
+    vel = WalkCommand.velocity(0.25, vy, 0.1)
+    w_now, w_last = 0.01, -0.03  # the COM's offsets across the body frame (0.1 ahead of o) now and at the last one
+    com = posed(o, psi, 0.06, w_now)
+    ctx = context(GT, g, com=(*com, 0.2, 0.0), feet=[*posed(o, psi, 0.0, FY), *land], yaws=[psi, psi],
+                  command=vel, t=0.3)
+    commanded = Pose2(*posed(o, psi, 0.09, across), psi + 0.05)
+    ctx.SetDiscreteState(BODY, [*commanded, 0.0, 0.0, 0.0, 1.0, w_last, *velocity_of(vel)])
+    g2 = step(GT, ctx)
+    assert g2.phase == DOUBLE and g2.pivot_foot == RIGHT
+    here_w = 0.5 * (w_now + w_last) if vy != 0.0 else 0.0  # -1 cm sideways; the body frame's axis otherwise
+    here = posed(o, psi, 0.06, here_w)
+    advanced = advance_commanded_body(commanded, vel, T)
+    u, w = heading_uw(psi, here, advanced[0:2])
+    cap = LIMITS.max_stride_change_m
+    expected_lag = (u, max(-cap, min(cap, w)), advanced.yaw - psi)
+    assert abs(u) < cap and abs(advanced.yaw - psi) < LIMITS.max_yaw_rad
+    assert (abs(w) < cap) == (across == -0.02)
+    body, lag, active = GT.commanded_body(ctx)
+    assert active
+    assert tuple(lag) == pytest.approx(expected_lag, abs=1e-14)
+    # Pulled back to the walk + lag (no pull within the cap), facing the feet's heading + the yaw lag.
+    pulled = posed(here, psi, expected_lag[0], expected_lag[1])
+    assert tuple(body) == pytest.approx((*pulled, psi + expected_lag[2]), abs=1e-14)
+    if across == -0.02:
+        assert tuple(body) == pytest.approx(tuple(advanced), abs=1e-14)
+    assert body_state(ctx)[6:] == pytest.approx([1.0, w_now, *velocity_of(vel)], abs=1e-15)  # last_w = w now
 
 
 # ------------------------------------------------------------------------ (b) blend_short_steps
