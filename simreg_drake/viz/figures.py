@@ -207,11 +207,12 @@ def path_figure(*, footprints, com_xy, sole, reference_xy=None, goal=None, title
     if goal is not None:
         gx, gy = float(goal[0]), float(goal[1])
         gyaw = float(goal[2]) if len(goal) > 2 else 0.0
-        ax.plot([gx], [gy], marker="*", ms=14, color="tab:green", ls="none", label="goal")
+        ax.plot([gx], [gy], marker="*", ms=14, color="tab:green", ls="none", label="goal", zorder=5)
         length = 0.3 * (sole[0] + sole[1]) + 0.05
-        ax.annotate("", xy=(gx + length * np.cos(gyaw), gy + length * np.sin(gyaw)), xytext=(gx, gy),
-                    arrowprops=dict(arrowstyle="->", color="tab:green", lw=2.0))
-        points.append((gx, gy))
+        tip = (gx + length * np.cos(gyaw), gy + length * np.sin(gyaw))
+        ax.annotate("", xy=tip, xytext=(gx, gy), arrowprops=dict(arrowstyle="->", color="tab:green", lw=2.0),
+                    zorder=5)
+        points.extend([(gx, gy), tip])  # the view holds the arrow too
     if points:
         p = np.asarray(points, dtype=float)
         centre = 0.5 * (p.min(axis=0) + p.max(axis=0))
