@@ -82,6 +82,11 @@ def segment_means(result, t0: float, t1: float) -> dict:
     """The mean forward / leftward speed (m/s, in the heading frame at ``t0``) and yaw rate (deg/s) of the
     walk between ``t0`` and ``t1`` (s), and the least-squares slopes of the COM's path."""
     t = result.t
+    if len(t) == 0 or t[-1] < t1 - 1e-9 or not np.all(np.isfinite(result.com_state)):
+        # The walk ended (fell) before the segment did: no mean to speak of.
+        nan = math.nan
+        return {"forward_mps": nan, "leftward_mps": nan, "yaw_rate_degps": nan, "forward_fit_mps": nan,
+                "leftward_fit_mps": nan, "yaw_rate_fit_degps": nan}
     i, j = (min(int(np.searchsorted(t, v)), len(t) - 1) for v in (t0, t1))
     yaws = headings(result)[i:j + 1]
     com = result.com_state
