@@ -481,6 +481,9 @@ class WalkConfig:
 
 
 def _finite(v) -> bool:
+    """A finite number: not a bool (``float(True)`` is 1, so ``com_height_m=True`` would pass), not NaN or inf."""
+    if isinstance(v, bool):
+        return False
     try:
         return math.isfinite(float(v))
     except (TypeError, ValueError):

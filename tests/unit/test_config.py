@@ -486,3 +486,17 @@ def test_walk_anywhere_yaw_rate_bounds_are_ranged(field, bad):
     cfg = dataclasses.replace(WalkConfig(), walk_anywhere=dataclasses.replace(WalkAnywhereConfig(), **{field: bad}))
     with pytest.raises(ConfigError, match=f"^walk_anywhere[.]{field}"):
         cfg.validate()
+
+
+@pytest.mark.parametrize("field", ["com_height_m", "stride_m", "mass_kg"])
+def test_a_bool_is_not_a_number(field):
+    """A bool given for a number field is refused, naming the field (float(True) would read as 1)."""
+    with pytest.raises(ConfigError, match=f"^{field}"):
+        dataclasses.replace(WalkConfig(), **{field: True}).validate()
+
+
+def test_a_bool_is_not_a_number_in_walk_anywhere():
+    """walk_anywhere.min_swing_s = True is refused with its dotted name."""
+    cfg = dataclasses.replace(WalkConfig(), walk_anywhere=dataclasses.replace(WalkAnywhereConfig(), min_swing_s=True))
+    with pytest.raises(ConfigError, match="^walk_anywhere[.]min_swing_s"):
+        cfg.validate()
