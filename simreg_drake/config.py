@@ -332,6 +332,12 @@ class WalkConfig:
         return Sole(self.sole_toe_m, self.sole_heel_m, self.sole_side_m)
 
     @property
+    def sole_half_length_m(self) -> float:
+        """Half the sole's length (m): about how far its toe moves per radian when it turns (walk-anywhere
+        weighs a sole's yaw with it)."""
+        return 0.5 * (self.sole_toe_m + self.sole_heel_m)
+
+    @property
     def initial_feet(self) -> tuple:
         """((left x, y), (right x, y)) of the initial stance (m): (0, +-``foot_y_m``)."""
         return (0.0, self.foot_y_m), (0.0, -self.foot_y_m)

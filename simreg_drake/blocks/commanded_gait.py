@@ -228,17 +228,18 @@ class CommandedGaitTransition(LeafSystem):
         body, lag, active, last_w, last_cmd = Pose2(*v[0:3]), Pose2(*v[3:6]), v[6] > 0.5, v[7], v[8:11]
         if cmd.is_goal or cmd.is_stop:
             return [0.0] * 11
+        now = [cmd.vx_mps, cmd.vy_mps, cmd.wz_radps]
+        started = active and now == last_cmd
+        if started and not landed:  # most ticks: the commanded body only moves on
+            return [*advance_commanded_body(body, cmd, self._period), *lag, 1.0, last_w, *now]
         x, y = self.com_state_input.Eval(context).tolist()[0:2]
         b = self._body(g_new)
         u, w = to_heading(b, x, y)
         heading = feet_heading(g_new.foot_pose(LEFT), g_new.foot_pose(1)).yaw
-        now = [cmd.vx_mps, cmd.vy_mps, cmd.wz_radps]
-        if not active or now != last_cmd:
+        if not started:
             # A new command starts afresh at the walk: its COM, facing the feet.
             return [x, y, heading, 0.0, 0.0, 0.0, 1.0, w, *now]
         body = advance_commanded_body(body, cmd, self._period)
-        if not landed:
-            return [*body, *lag, 1.0, last_w, *now]
         # Where the walk is: forward, the COM (the body frame runs half a step ahead of it at a touchdown);
         # across, while the command walks sideways the COM too, its offset averaged over this touchdown and
         # the last (it sways to the other side at every touchdown), else the body frame (turning, the sway
@@ -356,17 +357,17 @@ class CommandedGaitTransition(LeafSystem):
 
     def _update(self, context, discrete_state):
         t = self.transition_cache.Eval(context)
+        landed = t is _LAND or t is _CONTACT
+        if landed:
+            g = self._landed(self._state(context), context, t is _CONTACT)
+        elif t is not _STAY:
+            g = t[1]
         if self._catch_up:
-            g = self._state(context)
-            landed = t is _LAND or t is _CONTACT
-            g_new = g if t is _STAY else (self._landed(g, context, t is _CONTACT) if landed else t[1])
-            discrete_state.get_mutable_vector(self._body_index).SetFromVector(
-                self._next_commanded_body(g_new, landed, context))
+            new = self._next_commanded_body(self._state(context) if t is _STAY else g, landed, context)
+            # Goal mode and standing write nothing (all zeros, already so).
+            if any(new) or any(context.get_discrete_state(self._body_index).get_value()):
+                discrete_state.get_mutable_vector(self._body_index).SetFromVector(new)
         if t is _STAY:
             return
-        if t is _LAND or t is _CONTACT:
-            g = self._landed(self._state(context), context, t is _CONTACT)
-        else:
-            g = t[1]
         discrete_state.get_mutable_vector(self._state_index).SetFromVector(g)
         discrete_state.get_mutable_vector(self._support_index).SetFromVector(g.support())

@@ -42,8 +42,15 @@ def realigned_zmp_rate(gains_x, gains_y, heading_rad: float, com_state, referenc
     """
     x, y, vx, vy = com_state
     c, s = math.cos(heading_rad), math.sin(heading_rad)
-    ex, ey = reference_com[0] - x, reference_com[1] - y
-    zx, zy = reference_com[0] - zmp_sim[0], reference_com[1] - zmp_sim[1]
-    ru = gains_x[0] * (c * ex + s * ey) - gains_x[1] * (c * vx + s * vy) + gains_x[2] * (c * zx + s * zy)
-    rw = gains_y[0] * (-s * ex + c * ey) - gains_y[1] * (-s * vx + c * vy) + gains_y[2] * (-s * zx + c * zy)
+
+    def u(px, py):  # along the heading
+        return c * px + s * py
+
+    def w(px, py):  # to its left
+        return -s * px + c * py
+
+    rx, ry = reference_com
+    zx, zy = zmp_sim
+    ru = zmp_rate(gains_x, u(rx, ry), u(x, y), u(vx, vy), u(zx, zy))
+    rw = zmp_rate(gains_y, w(rx, ry), w(x, y), w(vx, vy), w(zx, zy))
     return c * ru - s * rw, s * ru + c * rw

@@ -27,6 +27,7 @@ import numpy as np
 from ..core.command import TimedCommand, WalkCommand, parse_goal
 from ..core.gait import LEFT, RIGHT, GaitState
 from ..core.heading import Pose2, angle_difference, feet_heading, rotated_sole_polygon, separating_gap, to_heading
+from ..sim.results import goal_errors
 
 #: The goals measured (x m, y m, yaw deg): on the pendulum and the replay, and on the full body.
 GOALS = ((1.0, 0.0, 0.0), (0.0, 0.3, 0.0), (-0.5, 0.0, 0.0), (0.6, 0.4, 90.0), (0.0, 0.0, 180.0))
@@ -61,15 +62,6 @@ def min_sole_gap_m(result, every: int = 5) -> float:
             poses[k] = Pose2(feet[i][3 * k], feet[i][3 * k + 1], yaw)
         gap = min(gap, separating_gap(rotated_sole_polygon(poses[0], sole), rotated_sole_polygon(poses[1], sole)))
     return gap
-
-
-def goal_errors(result, goal) -> tuple:
-    """(the final COM's distance to the goal (m), the final feet heading's error to its yaw (deg))."""
-    g = _gaits(result)[-1]
-    com = result.com_state[-1]
-    heading = feet_heading(g.foot_pose(LEFT), g.foot_pose(RIGHT))
-    return (float(math.hypot(com[0] - goal[0], com[1] - goal[1])),
-            math.degrees(abs(angle_difference(heading.yaw, goal[2]))))
 
 
 def headings(result) -> list:
@@ -110,7 +102,7 @@ def segment_means(result, t0: float, t1: float) -> dict:
 def walk_metrics(result) -> dict:
     """fell (with its time, s, and reason), steps, settled, the desired ZMP's largest distance outside the real
     support (m), the least sole gap (m), the final COM speed (m/s)."""
-    g = _gaits(result)[-1]
+    g = result.gait(-1)
     com = result.com_state[-1]
     return {"fell": bool(result.fell), "fall_time_s": float(result.fall_time_s), "fall_reason": result.fall_reason,
             "steps": int(g.steps_done), "settled": g.stage == 2.0,

@@ -102,7 +102,7 @@ def add_walking_controller(builder: DiagramBuilder, config: WalkConfig, com_stat
     else:
         s["foot_filter"] = builder.AddNamedSystem("foot_filter", FootTargetFilter(c.filter_tau_s, 4))
     s["swing_foot"] = builder.AddNamedSystem("swing_foot", SwingFootTrajectory(
-        c.swing_height_m, c.swing_profile, yaw_length_m=0.5 * (c.sole_toe_m + c.sole_heel_m),
+        c.swing_height_m, c.swing_profile, yaw_length_m=c.sole_half_length_m,
         min_swing_s=c.walk_anywhere.min_swing_s if commanded else 0.0))
     s["ip_observer"] = builder.AddNamedSystem("ip_observer", IpObserver(
         gravity_mps2=c.gravity_mps2, com_height_m=c.com_height_m,
@@ -141,8 +141,7 @@ def add_walking_controller(builder: DiagramBuilder, config: WalkConfig, com_stat
             # As the positions: bounded, by walk_anywhere's yaw rate and acceleration, else the toe's speed
             # and acceleration (yaw times the half length L) within the foot's.  One foot turns at a time,
             # so bounding the (left, right) pair is per foot.
-            length = 0.5 * (c.sole_toe_m + c.sole_heel_m)
-            w = c.walk_anywhere
+            w, length = c.walk_anywhere, c.sole_half_length_m
             yaw_filter = BoundedFootTrajectory(
                 c.control_period_s, w.max_yaw_rate_radps or c.foot_max_speed_mps / length,
                 w.max_yaw_accel_radps2 or c.foot_max_accel_mps2 / length, 2)
@@ -203,12 +202,22 @@ def add_panel_pushes(walking, context, result) -> None:
         add_push_events(result, scripted + tuple(requested))
 
 
+def goal_of(walk_command):
+    """The goal pose (x, y, yaw: m, m, rad) of a runner's ``walk_command`` argument when it is a goal
+    :class:`~simreg_drake.core.command.WalkCommand` (``--goal``), else None."""
+    from ..core.command import WalkCommand
+    if isinstance(walk_command, WalkCommand) and walk_command.is_goal:
+        return walk_command.goal_pose
+    return None
+
+
 def add_goal_marker(builder: DiagramBuilder, markers, walk_command) -> None:
     """Shows a goal ``walk_command``'s pose on the markers' ``goal_pose`` (nothing for another command)."""
-    if not getattr(walk_command, "is_goal", False):
+    pose = goal_of(walk_command)
+    if pose is None:
         return
     from pydrake.systems.primitives import ConstantVectorSource
-    goal = builder.AddNamedSystem("goal_pose", ConstantVectorSource(list(walk_command.goal_pose)))
+    goal = builder.AddNamedSystem("goal_pose", ConstantVectorSource(list(pose)))
     builder.Connect(goal.get_output_port(), markers.goal_pose_input)
 
 
@@ -234,10 +243,10 @@ def command_source(walk_command):
     return CommandSchedule(tuple(walk_command))
 
 
-def commanded_config(config: WalkConfig, walk_command) -> WalkConfig:
-    """``config`` with ``walk_anywhere.enabled`` when a ``walk_command`` is given (a command source turns
-    walk-anywhere on); ``config`` itself otherwise."""
-    if walk_command is None or config.walk_anywhere.enabled:
+def commanded_config(config: WalkConfig, walk_command, interactive: bool = False) -> WalkConfig:
+    """``config`` with ``walk_anywhere.enabled`` when a ``walk_command`` is given or the walk is
+    ``interactive`` (a command source turns walk-anywhere on); ``config`` itself otherwise."""
+    if (walk_command is None and not interactive) or config.walk_anywhere.enabled:
         return config
     import dataclasses
     return dataclasses.replace(config, walk_anywhere=dataclasses.replace(config.walk_anywhere, enabled=True))

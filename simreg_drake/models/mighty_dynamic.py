@@ -66,8 +66,8 @@ from ..sim.results import FullBodyResult, WalkResult
 from ..sim.run import simulate_walking
 from ..viz.markers import PushArrow, WalkMarkers, connect_walk_markers
 from ..viz.recording import recording, set_walk_camera, visualizer_params
-from .controller import (add_goal_marker, add_live_panel, add_panel_pushes, add_walking_controller,
-                         command_source, commanded_config, connect_walk_command, controller_outputs, initialize_feet,
+from .controller import (add_goal_marker, add_live_panel, add_panel_pushes, add_walking_controller, command_source,
+                         commanded_config, connect_walk_command, controller_outputs, goal_of, initialize_feet,
                          logged_ports)
 from .mighty_replay import (IK_RESIDUAL_LOGGED_PORTS, ik_observer_for, mighty_walk_config, validate_mighty_config,
                             walk_length_m)
@@ -209,7 +209,7 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
     validate_mighty_config(config)
     if (walk_command is not None or interactive) and controller != "simreg":
         raise ConfigError(f"walk_command: only the simreg controller walks on command, not {controller!r}")
-    config = commanded_config(config, True if interactive else walk_command)
+    config = commanded_config(config, walk_command, interactive)
     fb = config.full_body
     builder = DiagramBuilder()
     plant, scene_graph, instance = add_mighty_dynamic_plant(builder, fb, config.mighty_urdf)
@@ -365,8 +365,7 @@ def run_mighty_dynamic_walk(config: WalkConfig, duration_s: float, meshcat: Mesh
     with recording(walking.visualizer, record):
         result = simulate_mighty_dynamic(walking, duration_s, progress, realtime_rate, pushes=pushes)
     result.controller = controller
-    if getattr(walk_command, "is_goal", False):
-        result.goal = walk_command.goal_pose
+    result.goal = goal_of(walk_command)
     return result
 
 

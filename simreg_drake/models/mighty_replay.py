@@ -28,8 +28,8 @@ from ..sim.results import ReplayResult
 from ..sim.run import simulate_walking
 from ..viz.markers import WalkMarkers, connect_walk_markers
 from ..viz.recording import recording, set_walk_camera, visualizer_params
-from .controller import (add_goal_marker, add_live_panel, add_panel_pushes, add_walking_controller,
-                         command_source, commanded_config, connect_walk_command, initialize_feet, logged_ports)
+from .controller import (add_goal_marker, add_live_panel, add_panel_pushes, add_walking_controller, command_source,
+                         commanded_config, connect_walk_command, goal_of, initialize_feet, logged_ports)
 
 IK_RESIDUAL_LOGGED_PORTS = (("ik_residuals", "ik_observer", "residuals"),)
 """The IK's residuals [COM, soles] (m, one port), logged by the replay and by the full body (whose pose the plant
@@ -231,9 +231,9 @@ class MightyReplayDiagram(WalkingDiagram):
 def walk_length_m(config: WalkConfig, walk_command=None) -> float:
     """How far (m) the walk of ``config`` goes along +x: its steps at its stride, plus a sole; with a goal
     ``walk_command``, the goal's distance plus a sole."""
-    if getattr(walk_command, "is_goal", False):
-        gx, gy, _ = walk_command.goal_pose
-        return max(abs(gx), abs(gy)) + 0.1
+    goal = goal_of(walk_command)
+    if goal is not None:
+        return max(abs(goal[0]), abs(goal[1])) + 0.1
     return config.steps * config.stride_m + 0.1
 
 
@@ -263,7 +263,7 @@ def build_mighty_replay_diagram(config: WalkConfig, meshcat: Meshcat | None = No
         validate_mighty_config(config)
     else:
         config.validate()
-    config = c = commanded_config(config, True if interactive else walk_command)
+    config = c = commanded_config(config, walk_command, interactive)
     builder = DiagramBuilder()
     pendulum = builder.AddNamedSystem("plant", InvertedPendulumPlant(
         gravity_mps2=c.gravity_mps2, com_height_m=c.com_height_m, mass_kg=c.mass_kg,
@@ -351,8 +351,7 @@ def run_mighty_walk(config: WalkConfig, duration_s: float, meshcat: Meshcat | No
         margin = np.minimum(angles - lower, upper - angles).min(axis=0)
     else:
         fraction = margin = np.zeros(len(q_idx))
-    if getattr(walk_command, "is_goal", False):
-        base.goal = walk_command.goal_pose
+    base.goal = goal_of(walk_command)
     return ReplayResult.extending(
         base, mighty_positions=q, com_error=data["ik_residuals"][:, 0],
         foot_error=data["ik_residuals"][:, 1],

@@ -19,8 +19,8 @@ from ..plants.push import PushForce
 from ..sim.diagram import WalkingDiagram, add_port_loggers
 from ..sim.results import WalkResult
 from ..sim.run import check_duration, simulate_walking
-from .controller import (add_goal_marker, add_panel_pushes, add_live_panel, add_walking_controller, command_source,
-                         commanded_config, connect_walk_command, initialize_feet, logged_ports)
+from .controller import (add_goal_marker, add_live_panel, add_panel_pushes, add_walking_controller, command_source,
+                         commanded_config, connect_walk_command, goal_of, initialize_feet, logged_ports)
 
 CONTROLLERS = ("simreg", "zmp-preview")
 """``simreg``: the simulated regulator (the paper); ``zmp-preview``: the time-slaved baseline."""
@@ -84,7 +84,7 @@ def build_walking_diagram(config: WalkConfig, meshcat=None, log_period_s: float 
     With a ``meshcat`` the walk's markers are drawn
     (:class:`~simreg_drake.viz.markers.WalkMarkers`, ``markers``).
     """
-    config = commanded_config(config.validate(), True if interactive else walk_command)
+    config = commanded_config(config.validate(), walk_command, interactive)
     builder = DiagramBuilder()
     plant, push = _add_pendulum(builder, config, plant_config)
     systems = add_walking_controller(builder, config, plant.com_state_output, plant.zmp_input)
@@ -166,6 +166,5 @@ def run_walk(config: WalkConfig, duration_s: float, progress=None, pushes=(), co
     result.controller = controller
     if interactive:
         add_panel_pushes(walking, context, result)
-    if walk_command is not None and getattr(walk_command, "is_goal", False):
-        result.goal = walk_command.goal_pose
+    result.goal = goal_of(walk_command)
     return result

@@ -134,17 +134,14 @@ class WalkResult:
     def goal_summary(self) -> dict:
         """``goal`` ([x, y, yaw_deg] or None), ``goal_position_error_m`` (the final COM (x, y) to the goal's,
         m) and ``goal_yaw_error_deg`` (|the final feet heading - the goal yaw|, wrapped, deg; None without a
-        goal)."""
+        goal): :func:`goal_errors`."""
         goal = self.goal_pose()
         if goal is None or len(self.t) == 0:
             return {"goal": None if goal is None else [goal.x, goal.y, math.degrees(goal.yaw)],
                     "goal_position_error_m": None, "goal_yaw_error_deg": None}
-        last = self.gait(-1)
-        heading = feet_heading(last.foot_pose(LEFT), last.foot_pose(RIGHT))
-        x, y = (float(v) for v in self.com_state[-1, 0:2])
-        return {"goal": [goal.x, goal.y, math.degrees(goal.yaw)],
-                "goal_position_error_m": float(math.hypot(x - goal.x, y - goal.y)),
-                "goal_yaw_error_deg": float(abs(math.degrees(angle_difference(heading.yaw, goal.yaw))))}
+        position, yaw = goal_errors(self, goal)
+        return {"goal": [goal.x, goal.y, math.degrees(goal.yaw)], "goal_position_error_m": position,
+                "goal_yaw_error_deg": yaw}
 
     def extra_trajectory_columns(self) -> tuple:
         """Columns a model adds after the standard ones in ``trajectory.csv`` (none here)."""
@@ -194,6 +191,15 @@ class WalkResult:
             "pushes": [[p.t_s, p.fx_n, p.fy_n, p.duration_s] for p in self.pushes],
             **self.goal_summary(),
         }
+
+
+def goal_errors(result: WalkResult, goal) -> tuple:
+    """(the final COM's distance to ``goal``'s (x, y), m; the final feet heading's error to its yaw, deg)."""
+    last = result.gait(-1)
+    heading = feet_heading(last.foot_pose(LEFT), last.foot_pose(RIGHT))
+    x, y = (float(v) for v in result.com_state[-1, 0:2])
+    return (float(math.hypot(x - goal[0], y - goal[1])),
+            float(abs(math.degrees(angle_difference(heading.yaw, goal[2])))))
 
 
 def _as_pose(goal) -> Pose2 | None:
