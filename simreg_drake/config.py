@@ -95,6 +95,85 @@ class FullBodyConfig:
     """Time constant (s) of the low-pass on the measured normal forces it
     feeds back (unfiltered, standing rang at 50 Hz)."""
 
+    # --- the realistic plant (docs/full_body.md, "The realistic plant"): each off by default; its
+    # documented "realistic" value is what :func:`realistic` sets ---
+    joint_damping_nms_per_rad: float = 0.0
+    """Viscous joint friction (N m s/rad) of every joint of the plant, Drake's
+    joint damping (``RevoluteJoint.set_default_damping``, implicit in SAP).
+    Realistic: 0.05 (the gearheads' viscous loss, about 2 % of the servos'
+    own damping).  The controller does not know it."""
+    joint_coulomb_friction_fraction: float = 0.0
+    """Coulomb joint friction of the plant: each joint feels
+    -tau_c tanh(v / ``joint_coulomb_speed_radps``) with tau_c this fraction
+    of its motor's stall torque (the URDF's effort limit),
+    :class:`~simreg_drake.plants.joint_friction.JointFriction` through the
+    plant's applied generalized force.  Realistic: 0.03 (0.2 N m at the
+    6.6 N m hip and knee motors, 0.08 N m at the 2.8 N m ones).  The
+    controller does not know it."""
+    joint_coulomb_speed_radps: float = 0.05
+    """The joint speed (rad/s) over which the Coulomb friction's tanh rises
+    (the regularisation of the sign; explicit in the time step, stable while
+    tau_c / this is below the servos' damping plus 2 (reflected inertia) /
+    time step)."""
+    rotor_inertia: bool = True
+    """The plant's motors have their rotor and gear inertia, reflected
+    through the gear ratio (G^2 (J_rotor + J_gear), mighty.ztk's motors:
+    0.0047 - 0.0133 kg m^2, Drake's ``JointActuator`` rotor inertia and gear
+    ratio from the URDF).  On by default (the bundled URDF has always carried
+    it, and the controller's models too); false takes it out of the plant
+    only, for comparison."""
+    sensors: bool = False
+    """The controller measures through mighty's sensors instead of the
+    plant's exact state: joint encoders, the torso's attitude (IMU) and a
+    force sensor in each foot (:mod:`~simreg_drake.plants.sensors`, with the
+    noise and latency below), and a state estimator turns them into the COM
+    state, the soles' positions, the feet's forces and contact
+    (:mod:`~simreg_drake.extensions.state_estimation`: kinematics of the
+    measured joint angles and attitude from the pivot sole, a Kalman filter
+    on the linear inverted pendulum driven by the measured ZMP).  Realistic:
+    true."""
+    sensor_latency_s: float = 0.0
+    """With ``sensors``: every measurement reaches the controller this late
+    (s, a whole number of control periods; a discrete delay line).
+    Realistic: 0.002."""
+    encoder_noise_rad: float = 0.0
+    """With ``sensors``: standard deviation (rad) of the white noise on each
+    measured joint angle.  Realistic: 0.001."""
+    attitude_noise_deg: float = 0.0
+    """With ``sensors``: standard deviation (deg) of the white noise on the
+    measured torso attitude (a rotation about each axis).  Realistic: 0.5."""
+    foot_force_noise_fraction: float = 0.0
+    """With ``sensors``: standard deviation of the white noise on each foot's
+    measured normal force, as a fraction of the robot's weight m g (the
+    sensor's full scale), and on its two moments, as that fraction of m g
+    times 0.05 m.  Realistic: 0.02."""
+    sensor_seed: int = 0
+    """Seed of the sensors' noise (Drake ``RandomSource``, seeded per run)."""
+    mass_scale: float = 1.0
+    """Model error the controller does not know: the plant's link masses (and
+    inertias) scaled by this, so its total mass is this times mighty's.
+    Realistic: 0.9 - 1.1 (the preset: 1.1)."""
+    link_com_shift_m: float = 0.0
+    """Model error the controller does not know: each link's COM of the plant
+    moved by a seeded random vector (uniform direction, length uniform in
+    [0, this], m).  Realistic: 0.005."""
+    model_error_seed: int = 0
+    """Seed of the links' COM shifts."""
+    ground_slope_deg: float = 0.0
+    """The ground rises by this angle (deg) along +x (negative: downhill), a
+    plane through the origin.  The controller knows it (as a robot knows its
+    terrain map): its COM and feet follow the plane and its soles are pitched
+    to it.  Realistic: 3 (and -3)."""
+    ground_bump_height_m: float = 0.0
+    """Uneven ground the controller does not know: the ground is a field of
+    square tiles (``ground_bump_size_m``) whose tops are moved up or down by
+    a seeded uniform draw in [-this, this] (m); the tiles under the initial
+    stance are level.  Realistic: 0.003."""
+    ground_bump_size_m: float = 0.025
+    """Side (m) of the uneven ground's tiles."""
+    ground_seed: int = 0
+    """Seed of the uneven ground's tile heights."""
+
     def validate(self) -> "FullBodyConfig":
         for name in ("time_step_s", "kp_nm_per_rad", "kd_nms_per_rad", "friction",
                      "contact_sphere_radius_m", "contact_threshold_n"):
@@ -120,7 +199,51 @@ class FullBodyConfig:
             raise ConfigError(f"full_body.feedforward_cop_margin_m: must be in [0, 0.03) m, got {v}")
         if self.momentum_compensation and not self.feedforward:
             raise ConfigError("full_body.momentum_compensation: needs full_body.feedforward")
+        self._validate_realistic()
         return self
+
+    def _validate_realistic(self) -> None:
+        """The realistic plant's fields (ConfigError naming the first out of range)."""
+        for name, hi in (("joint_damping_nms_per_rad", 10.0), ("encoder_noise_rad", 0.1),
+                         ("attitude_noise_deg", 10.0), ("foot_force_noise_fraction", 0.5)):
+            v = getattr(self, name)
+            if not _finite(v) or not 0.0 <= v <= hi:
+                raise ConfigError(f"full_body.{name}: must be in [0, {hi:g}] (0: off), got {v}")
+        v = self.joint_coulomb_friction_fraction
+        if not _finite(v) or not 0.0 <= v < 0.5:
+            raise ConfigError(f"full_body.joint_coulomb_friction_fraction: must be in [0, 0.5) of the stall "
+                              f"torque (0: off), got {v}")
+        _positive(self, "full_body.joint_coulomb_speed_radps", self.joint_coulomb_speed_radps)
+        for name in ("rotor_inertia", "sensors"):
+            if not isinstance(getattr(self, name), bool):
+                raise ConfigError(f"full_body.{name}: must be true or false, got {getattr(self, name)!r}")
+        v = self.sensor_latency_s
+        if not _finite(v) or not 0.0 <= v <= 0.05:
+            raise ConfigError(f"full_body.sensor_latency_s: must be in [0, 0.05] s, got {v}")
+        if not self.sensors:
+            for name in ("sensor_latency_s", "encoder_noise_rad", "attitude_noise_deg", "foot_force_noise_fraction"):
+                if getattr(self, name) != 0.0:
+                    raise ConfigError(f"full_body.{name}: needs full_body.sensors true (the sensor stage), "
+                                      f"got {getattr(self, name)} with sensors false")
+        for name in ("sensor_seed", "model_error_seed", "ground_seed"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, int) or not 0 <= v < 2 ** 31:
+                raise ConfigError(f"full_body.{name}: must be an integer in [0, 2^31), got {v!r}")
+        v = self.mass_scale
+        if not _finite(v) or not 0.5 <= v <= 2.0:
+            raise ConfigError(f"full_body.mass_scale: must be in [0.5, 2] (1: mighty's mass), got {v}")
+        v = self.link_com_shift_m
+        if not _finite(v) or not 0.0 <= v <= 0.02:
+            raise ConfigError(f"full_body.link_com_shift_m: must be in [0, 0.02] m (0: off), got {v}")
+        v = self.ground_slope_deg
+        if not _finite(v) or not -15.0 <= v <= 15.0:
+            raise ConfigError(f"full_body.ground_slope_deg: must be in [-15, 15] deg, got {v}")
+        v = self.ground_bump_height_m
+        if not _finite(v) or not 0.0 <= v <= 0.02:
+            raise ConfigError(f"full_body.ground_bump_height_m: must be in [0, 0.02] m (0: flat), got {v}")
+        v = self.ground_bump_size_m
+        if not _finite(v) or not 0.005 <= v <= 1.0:
+            raise ConfigError(f"full_body.ground_bump_size_m: must be in [0.005, 1] m, got {v}")
 
 
 @dataclass
@@ -466,6 +589,10 @@ class WalkConfig:
             raise ConfigError(f"walk_anywhere: must be a mapping of WalkAnywhereConfig fields, "
                               f"got {self.walk_anywhere!r}")
         self.walk_anywhere.validate()
+        ticks = self.full_body.sensor_latency_s / self.control_period_s
+        if abs(ticks - round(ticks)) > 1e-6:
+            raise ConfigError(f"full_body.sensor_latency_s: must be a whole number of control periods "
+                              f"({self.control_period_s} s), got {self.full_body.sensor_latency_s}")
         return self
 
     def step_limits(self):
@@ -484,6 +611,42 @@ class WalkConfig:
         if unknown:
             raise ConfigError(f"unknown configuration field(s): {sorted(unknown)}")
         return dataclasses.replace(self, **kwargs).validate()
+
+
+REALISTIC_EFFECTS: dict[str, dict] = {
+    "ground_friction": {"friction": 0.5},
+    "joint_friction": {"joint_damping_nms_per_rad": 0.05, "joint_coulomb_friction_fraction": 0.03},
+    "rotor_inertia": {"rotor_inertia": True},
+    "latency": {"sensors": True, "sensor_latency_s": 0.002},
+    "encoder_noise": {"sensors": True, "encoder_noise_rad": 0.001},
+    "attitude_noise": {"sensors": True, "attitude_noise_deg": 0.5},
+    "foot_force_noise": {"sensors": True, "foot_force_noise_fraction": 0.02},
+    "mass_error": {"mass_scale": 1.1},
+    "com_shift": {"link_com_shift_m": 0.005},
+    "slope": {"ground_slope_deg": 3.0},
+    "bumps": {"ground_bump_height_m": 0.003},
+}
+"""Each effect of the realistic plant and its documented "realistic" value (``full_body`` fields).
+
+The issue's levels: ground friction 0.5; joint friction (viscous 0.05 N m s/rad, Coulomb 3 % of
+each motor's stall torque: the issue gives no figure, these are mighty's gearheads' order of
+magnitude); the motors' reflected rotor inertia (on by default); sensing with 2 ms latency, 1 mrad
+encoder noise, 0.5 deg attitude noise, 2 % foot force noise; the plant's mass +10 % (the draws:
++-10 %) and each link's COM moved up to 5 mm; a 3 deg slope (uphill; -3 downhill); bumps of
++-3 mm."""
+
+
+def realistic(config: "WalkConfig", effects=None) -> "WalkConfig":
+    """``config`` with the realistic plant's effects on (``--realistic``): all of
+    :data:`REALISTIC_EFFECTS`, or only those named in ``effects``.  Validated."""
+    names = list(REALISTIC_EFFECTS) if effects is None else list(effects)
+    fields = {}
+    for name in names:
+        if name not in REALISTIC_EFFECTS:
+            raise ConfigError(f"realistic effect: must be one of {sorted(REALISTIC_EFFECTS)}, got {name!r}"
+                              f"{did_you_mean(name, REALISTIC_EFFECTS)}")
+        fields.update(REALISTIC_EFFECTS[name])
+    return dataclasses.replace(config, full_body=dataclasses.replace(config.full_body, **fields)).validate()
 
 
 def _finite(v) -> bool:

@@ -55,10 +55,14 @@ class IkObserver(LeafSystem):
       0.5 wrap(right - left)``; :func:`~simreg_drake.core.rate_resolver.target_yaws`).
       Unconnected: yaw 0 everywhere, the paper's walk along +x (the same
       arithmetic as before the port, bit for bit).
+    * ``sole_pitch`` (2, rad, optional; beyond the paper): [left, right]
+      pitch of the soles about their own y axis (positive: toe down, the
+      heel lifted), for a sloped ground.  Each sole's target is then
+      Rz(yaw) Ry(pitch).  Unconnected: both soles level.
 
     Besides those targets every pose keeps the torso upright and both soles
     flat, all facing +x (orientation = identity) or, with ``foot_yaws``,
-    turned about z as above; the arms
+    turned about z as above (and pitched by ``sole_pitch``); the arms
     stay at their initial angles (:data:`~simreg_drake.plants.mighty.ARM_NEUTRAL_ANGLES`).
     That is 18 tasks for the 18 free velocities (6 of the floating torso,
     6 per leg).
@@ -126,6 +130,7 @@ class IkObserver(LeafSystem):
         - foot_positions
         - support (optional)
         - foot_yaws (optional)
+        - sole_pitch (optional)
         output_ports:
         - mighty_positions
         - com_error
@@ -193,16 +198,19 @@ class IkObserver(LeafSystem):
         com0, left0, right0 = self.forward_kinematics(q0)
         state = np.concatenate([q0, q0])
         state.flags.writeable = False
-        # foot_yaws unconnected: the identity targets (Rz(0) = I exactly).  Writeable (never written) like the
-        # input ports' arrays, so connected or not the tick runs the one compiled specialization.
+        # foot_yaws / sole_pitch unconnected: the identity targets (Rz(0) = Ry(0) = I exactly).  Writeable
+        # (never written) like the input ports' arrays, so connected or not the tick runs the one compiled
+        # specialization.
         self._no_yaws = np.zeros(2)
+        self._no_pitch = np.zeros(2)
         ik_tick(self._tree_fields, self._tasks_fields, state, com0, np.concatenate([left0, right0]), True, True,
-                self._no_yaws)
+                self._no_yaws, self._no_pitch)
 
         self.desired_com_input = self.DeclareVectorInputPort("desired_com", 3)
         self.foot_positions_input = self.DeclareVectorInputPort("foot_positions", 6)
         self.support_input = self.DeclareVectorInputPort("support", SUPPORT_SIZE)
         self.foot_yaws_input = self.DeclareVectorInputPort("foot_yaws", 2)
+        self.sole_pitch_input = self.DeclareVectorInputPort("sole_pitch", 2)
         # [q, q_prev]: the solution of the last tick and the one before it (with q it extrapolates the warm start).
         self._q_index = self.DeclareDiscreteState(BasicVector(np.concatenate([q0, q0])))
         # [unreachable now (0/1), worst residual of the episode (m), episode start (s)]
@@ -212,7 +220,7 @@ class IkObserver(LeafSystem):
             "ik_solution",
             ValueProducer(allocate=lambda: AbstractValue.Make(np.zeros(self._solution_size)),
                           calc=self._calc_solution),
-            # Every input (foot_yaws too) and q: each output is the solve of the current inputs.
+            # Every input (foot_yaws and sole_pitch too) and q: each output is the solve of the current inputs.
             prerequisites_of_calc={self.xd_ticket(), self.all_input_ports_ticket()})
         deps = {self._solution_cache.ticket()}
         self.mighty_positions_output = self.DeclareVectorOutputPort(
@@ -258,17 +266,21 @@ class IkObserver(LeafSystem):
                 self._right.CalcPoseInWorld(ctx).translation())
 
     # --------------------------------------------------------------- the solve
-    def solve(self, q_start, desired_com, foot_positions, grounded=(True, True), foot_yaws=(0.0, 0.0)):
+    def solve(self, q_start, desired_com, foot_positions, grounded=(True, True), foot_yaws=(0.0, 0.0),
+              sole_pitch=(0.0, 0.0)):
         """IK from q_start: (q, com error (m), foot error (m), orientation error (rad)).
 
         Pure (:func:`~simreg_drake.core.rate_resolver.ik_solve`).  ``grounded``: which
         soles are on the ground (the other weighs ``swing_weight``); ``foot_yaws``
-        (rad, left, right): the soles' yaws, as the ``foot_yaws`` input.
+        and ``sole_pitch`` (rad, left, right): the soles' yaws and pitches, as
+        the inputs of those names.
         """
         yaws = target_yaws(np.asarray(foot_yaws, dtype=float).reshape(2))
+        pitches = np.zeros(3)
+        pitches[0:2] = np.asarray(sole_pitch, dtype=float).reshape(2)
         out = ik_solve(self._tree, self._tasks, np.array(q_start, dtype=float),
                        np.asarray(desired_com, dtype=float), np.asarray(foot_positions, dtype=float),
-                       bool(grounded[0]), bool(grounded[1]), yaws)
+                       bool(grounded[0]), bool(grounded[1]), yaws, pitches)
         nq = self._nq
         return out[:nq], float(out[nq]), float(out[nq + 1]), float(out[nq + 2])
 
@@ -288,7 +300,8 @@ class IkObserver(LeafSystem):
         value.set_value(ik_tick(
             self._tree_fields, self._tasks_fields, context.get_discrete_state(self._q_index).get_value(),
             self.desired_com_input.Eval(context),
-            self.foot_positions_input.Eval(context), left, right, self._foot_yaws(context)))
+            self.foot_positions_input.Eval(context), left, right, self._foot_yaws(context),
+            self.sole_pitch_input.Eval(context) if self.sole_pitch_input.HasValue(context) else self._no_pitch))
 
     def warm_start(self, context) -> np.ndarray:
         """The tick's first guess: q + (q - q_prev), the last two solutions extrapolated (within the limits).
@@ -344,3 +357,4 @@ class IkObserver(LeafSystem):
                       "worst residual %.1f mm", self.get_name(), t, t - status[2], 1e3 * status[1])
             status = (0.0, 0.0, 0.0)
         discrete_state.get_mutable_vector(self._status_index).SetFromVector(status)
+

@@ -12,10 +12,12 @@ Task rows (all in metres, orientations scaled by ``orientation_length_m``):
 COM 0:3, left sole orientation 3:6 and position 6:9, right sole 9:12 and
 12:15, torso orientation 15:18.  The target of each orientation is a yaw
 about world z, Rz(yaw) (level, facing the yaw; :func:`target_yaws` gives the
-soles' own yaws and the torso their mean); the paper's walk has yaw 0, the
-identity (upright, facing +x), for which the arithmetic is exactly that of
-an identity target (cos 0 = 1 and sin 0 = 0 exactly, and a zero yaw skips
-the rotation).
+soles' own yaws and the torso their mean), times, beyond the paper, a pitch
+about the frame's own y axis, Rz(yaw) Ry(pitch) (a sole on a slope: toe
+down for a positive pitch; the torso's pitch is 0); the paper's walk has yaw
+and pitch 0, the identity (upright, facing +x), for which the arithmetic is
+exactly that of an identity target (cos 0 = 1 and sin 0 = 0 exactly, and a
+zero angle skips its rotation).
 """
 
 import math
@@ -91,11 +93,12 @@ def target_yaws(foot_yaws):
 
 
 @njit(cache=True)
-def task_residual(tree, tasks, q, com_d, feet_d, cos_yaw, sin_yaw):
+def task_residual(tree, tasks, q, com_d, feet_d, cos_yaw, sin_yaw, cos_pitch, sin_pitch):
     """Task errors at q: (rows (18), com error (m), foot error (m), orientation error (rad), poses of q).
 
-    ``cos_yaw``, ``sin_yaw`` (3): of each frame's target yaw; the orientation
-    error is the angle-axis vector (world) of R_d R_WF^T with R_d = Rz(yaw).
+    ``cos_yaw``, ``sin_yaw``, ``cos_pitch``, ``sin_pitch`` (3): of each
+    frame's target yaw and pitch; the orientation error is the angle-axis
+    vector (world) of R_d R_WF^T with R_d = Rz(yaw) Ry(pitch).
     """
     R, p, h, o = poses(tree, q)
     com = com_position(tree, R, p)
@@ -110,6 +113,12 @@ def task_residual(tree, tasks, q, com_d, feet_d, cos_yaw, sin_yaw):
     for k in range(3):
         R_WF, p_WF = frame_pose(R, p, tasks.frame_body[k], tasks.frame_R[k], tasks.frame_p[k])
         R_err = R_WF.T.copy()
+        c, s = cos_pitch[k], sin_pitch[k]
+        if s != 0.0 or c != 1.0:  # Ry(pitch) R_WF^T first; pitch 0: untouched
+            for j in range(3):
+                a, b = R_err[0, j], R_err[2, j]
+                R_err[0, j] = c * a + s * b
+                R_err[2, j] = -s * a + c * b
         c, s = cos_yaw[k], sin_yaw[k]
         if s != 0.0 or c != 1.0:  # R_d R_WF^T with R_d = Rz(yaw); yaw 0: the identity target, untouched
             for j in range(3):
@@ -254,13 +263,13 @@ def integrate(tree, tasks, q, dv_free):
 
 
 @njit(cache=True)
-def ik_solve(tree, tasks, q_start, com_d, feet_d, left_grounded, right_grounded, yaws):
+def ik_solve(tree, tasks, q_start, com_d, feet_d, left_grounded, right_grounded, yaws, pitches):
     """The IK from ``q_start``: [q (nq), com error (m), foot error (m), orientation error (rad)].
 
     ``com_d`` (3, m) and ``feet_d`` (6, m: left x, y, z, right x, y, z) the
     targets, ``yaws`` (3, rad: left sole, right sole, torso, as
-    :func:`target_yaws` gives them) the orientation targets Rz(yaw) (zeros:
-    the paper's identity); a sole that is not grounded while the other is weighs
+    :func:`target_yaws` gives them) and ``pitches`` (3, rad, the same rows)
+    the orientation targets Rz(yaw) Ry(pitch) (zeros: the paper's identity); a sole that is not grounded while the other is weighs
     ``swing_weight``.  At most ``max_iterations`` steps, stopping when every
     position error is below ``tolerance_m`` and every orientation error
     below ``tolerance_m / orientation_length_m``, or when a step gains less
@@ -271,7 +280,7 @@ def ik_solve(tree, tasks, q_start, com_d, feet_d, left_grounded, right_grounded,
     out = np.empty(nq + 3)
     q = q_start.copy()
     if not (np.all(np.isfinite(com_d)) and np.all(np.isfinite(feet_d)) and np.all(np.isfinite(yaws))
-            and np.all(np.isfinite(q))):
+            and np.all(np.isfinite(pitches)) and np.all(np.isfinite(q))):
         out[:nq] = q
         out[nq:] = np.inf
         return out
@@ -282,15 +291,20 @@ def ik_solve(tree, tasks, q_start, com_d, feet_d, left_grounded, right_grounded,
         w[12:15] = tasks.swing_weight  # the right sole swings
     cos_yaw = np.empty(3)
     sin_yaw = np.empty(3)
+    cos_pitch = np.empty(3)
+    sin_pitch = np.empty(3)
     for k in range(3):
         cos_yaw[k] = math.cos(yaws[k])
         sin_yaw[k] = math.sin(yaws[k])
+        cos_pitch[k] = math.cos(pitches[k])
+        sin_pitch[k] = math.sin(pitches[k])
     tol = tasks.tolerance_m
     tol_ori = tol / tasks.orientation_length_m
     previous = np.inf
     com_err = foot_err = ori_err = np.inf
     for it in range(tasks.max_iterations + 1):
-        e, com_err, foot_err, ori_err, R, p, h, o = task_residual(tree, tasks, q, com_d, feet_d, cos_yaw, sin_yaw)
+        e, com_err, foot_err, ori_err, R, p, h, o = task_residual(tree, tasks, q, com_d, feet_d, cos_yaw, sin_yaw,
+                                                                 cos_pitch, sin_pitch)
         if (com_err < tol and foot_err < tol and ori_err < tol_ori) or it == tasks.max_iterations:
             break
         # Stalled on an unreachable target: more iterations this tick gain nothing.
@@ -329,12 +343,14 @@ def warm_start(tasks, q, q_prev):
 
 
 @njit(cache=True)
-def ik_tick(tree_fields, tasks_fields, q_and_prev, com_d, feet_d, left_grounded, right_grounded, foot_yaws):
+def ik_tick(tree_fields, tasks_fields, q_and_prev, com_d, feet_d, left_grounded, right_grounded, foot_yaws,
+            foot_pitches):
     """:func:`ik_solve` from the :func:`warm_start` of the last two solutions ``q_and_prev`` = [q, q_prev]:
     the IK's one call a control tick.
 
     ``foot_yaws`` (2, rad: left, right sole): the targets' yaws are their
-    :func:`target_yaws` (zeros: the paper's identity targets).
+    :func:`target_yaws` (zeros: the paper's identity targets); ``foot_pitches``
+    (2, rad: left, right sole) their pitches (the torso's 0).
 
     ``tree_fields`` and ``tasks_fields``: the :class:`~simreg_drake.core.kinematic_tree.KinematicTree`
     and the :class:`IkTasks` as plain tuples (``tuple(tree)``): numba reads a
@@ -344,4 +360,7 @@ def ik_tick(tree_fields, tasks_fields, q_and_prev, com_d, feet_d, left_grounded,
     tasks = IkTasks(*tasks_fields)
     nq = tree.nq
     start = warm_start(tasks, q_and_prev[:nq], q_and_prev[nq:])
-    return ik_solve(tree, tasks, start, com_d, feet_d, left_grounded, right_grounded, target_yaws(foot_yaws))
+    pitches = np.zeros(3)
+    pitches[LEFT_SOLE] = foot_pitches[0]
+    pitches[RIGHT_SOLE] = foot_pitches[1]
+    return ik_solve(tree, tasks, start, com_d, feet_d, left_grounded, right_grounded, target_yaws(foot_yaws), pitches)

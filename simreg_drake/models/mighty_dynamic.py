@@ -44,6 +44,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+from pydrake.common import RandomGenerator
 from pydrake.geometry import Meshcat, MeshcatVisualizer, Role
 from pydrake.multibody.meshcat import ContactVisualizer, ContactVisualizerParams
 from pydrake.multibody.tree import JointActuatorIndex
@@ -53,14 +54,20 @@ from pydrake.systems.primitives import MatrixGain, StateInterpolatorWithDiscrete
 from ..baseline.controller import ZMP_PREVIEW_LOGGED_PORTS, add_zmp_preview_controller
 from ..config import WalkConfig
 from ..errors import ConfigError
+from ..extensions.com_filter import ComKalmanFilter
 from ..extensions.feedforward import InverseDynamicsFeedForward
 from ..extensions.foot_force_control import FootForceDifferenceControl
 from ..extensions.stance_feedback import StanceFootFeedback
+from ..extensions.state_estimation import KinematicStateEstimator
+from ..extensions.terrain import SlopeTargets
 from ..plants import mighty
 from ..plants.com_estimator import ComEstimator
 from ..plants.contact_zmp import ContactZmpSensor
 from ..plants.full_body import add_mighty_dynamic_plant
+from ..plants.ground import Terrain
+from ..plants.model_errors import apply_inertias, perturbed_inertias
 from ..plants.push import PushSpatialForce
+from ..plants.sensors import add_sensors
 from ..sim.diagram import WalkingDiagram, add_port_loggers
 from ..sim.results import FullBodyResult, WalkResult
 from ..sim.run import simulate_walking
@@ -164,16 +171,42 @@ class FullBodyDiagram(WalkingDiagram):
     controller: str = "simreg"
     initial_positions: np.ndarray = field(default_factory=lambda: np.zeros(0))
     standing_torso_height_m: float = 0.0
+    plant_inertias: dict = field(default_factory=dict)
+    """The plant's links' spatial inertias with the model errors (set in each fresh Context)."""
+    terrain: Terrain = field(default_factory=Terrain)
+    ik_starts_pitched: bool = False
+    """The IK's initial state is ``initial_positions`` (soles pitched to a slope), not its flat standing pose."""
 
     def initialize(self, context) -> None:
-        """Feet filters at rest, the plant standing in the IK's initial pose, servo targets on it."""
+        """Feet filters at rest, the plant standing in the IK's initial pose, servo targets on it; the
+        plant's model errors, the sensors' seed and their delay line filled with the first measurement."""
         if self.controller == "simreg":  # the baseline's scheduled feet start at rest by default
             initialize_feet(self, context)
         q0 = self.initial_positions
-        self.plant.SetPositions(self.plant.GetMyMutableContextFromRoot(context), q0)
+        plant_context = self.plant.GetMyMutableContextFromRoot(context)
+        self.plant.SetPositions(plant_context, q0)
+        apply_inertias(self.plant, plant_context, self.plant_inertias)
         interp = self.system("joint_state_targets")
         select = self.system("joint_targets")
         interp.set_initial_position(interp.GetMyMutableContextFromRoot(context), select.D() @ q0)
+        if self.ik_starts_pitched:
+            ik = self.system("ik_observer")
+            ik.set_positions(ik.GetMyMutableContextFromRoot(context), q0)
+        if self.has_system("sensor_noise"):
+            noise = self.system("sensor_noise")
+            noise.SetRandomContext(noise.GetMyMutableContextFromRoot(context),
+                                   RandomGenerator(self.config.full_body.sensor_seed))
+        if self.has_system("kinematic_latency"):
+            # The delay lines start full of the first measurement: the kinematic one first (the wrenches'
+            # contact results need the servo targets, hence the IK, hence the kinematic measurement).
+            sensors = self.system("robot_sensors")
+            sensors_context = sensors.GetMyContextFromRoot(context)
+            for name, port in (("kinematic_latency", sensors.kinematic_measurement_output),
+                               ("wrench_latency", sensors.wrench_measurement_output)):
+                m0 = port.Eval(sensors_context)
+                delay_context = self.system(name).GetMyMutableContextFromRoot(context)
+                n = delay_context.get_discrete_state_vector().size() // len(m0)
+                delay_context.SetDiscreteState(np.tile(m0, n))
 
 
 def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = None, *,
@@ -227,6 +260,16 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
     sensor = builder.AddNamedSystem("contact_zmp", ContactZmpSensor(
         plant, feet_bodies["left"], feet_bodies["right"], fb.contact_threshold_n))
     builder.Connect(plant.get_contact_results_output_port(), sensor.contact_results_input)
+    # What the controller measures: the plant's exact state (com_estimator, contact_zmp), or with
+    # full_body.sensors mighty's sensors through the state estimator (both kept as the truth for the logs).
+    measured = {"com_state": estimator.com_state_output, "sole_positions": estimator.sole_positions_output,
+                "foot_normal_forces": sensor.foot_normal_forces_output, "foot_contact": sensor.foot_contact_output}
+    sensing = {}
+    if fb.sensors:
+        sensing = _add_sensing(builder, config, plant, instance, feet_bodies)
+        kin, com_filter = sensing["state_estimator"], sensing["com_filter"]
+        measured = {"com_state": com_filter.com_state_output, "sole_positions": kin.sole_positions_output,
+                    "foot_normal_forces": kin.foot_normal_forces_output, "foot_contact": kin.foot_contact_output}
 
     feedforward = None
     if fb.feedforward:  # beyond the paper (config full_body.feedforward)
@@ -235,11 +278,11 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
             period_s=config.control_period_s, cop_margin_m=fb.feedforward_cop_margin_m))
     offset = feedforward.zmp_offset_output if fb.momentum_compensation else None
     if controller == "simreg":
-        systems = add_walking_controller(builder, config, estimator.com_state_output, None,
+        systems = add_walking_controller(builder, config, measured["com_state"], None,
                                          observer_zmp_offset_port=offset,
                                          contact_touchdown_theta=fb.contact_touchdown_theta)
         # The transitions read the grounded feet from contact (full_body.contact_touchdown_theta).
-        builder.Connect(sensor.foot_contact_output, systems["gait_transition"].foot_contact_input)
+        builder.Connect(measured["foot_contact"], systems["gait_transition"].foot_contact_input)
         if interactive:
             add_live_panel(builder, systems, meshcat, push)
         else:
@@ -247,23 +290,32 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
     elif controller == "zmp-preview":
         if schedule is None or horizon_s is None:
             raise ConfigError("controller zmp-preview: needs a footstep schedule and its horizon_s")
-        systems = add_zmp_preview_controller(builder, config, schedule, horizon_s, estimator.com_state_output,
+        systems = add_zmp_preview_controller(builder, config, schedule, horizon_s, measured["com_state"],
                                              None, observer_zmp_offset_port=offset)
     else:
         raise ConfigError(f"controller: must be simreg or zmp-preview, got {controller!r}")
     roles = controller_outputs(systems)
-    systems.update(plant=plant, com_estimator=estimator, contact_zmp=sensor, push_force=push)
+    systems.update(plant=plant, com_estimator=estimator, contact_zmp=sensor, push_force=push, **sensing)
+    if sensing:
+        builder.Connect(roles["gait_state"], sensing["state_estimator"].gait_state_input)
     ik = builder.AddNamedSystem("ik_observer", ik_observer_for(config))
     systems["ik_observer"] = ik
-    builder.Connect(roles["desired_com"], ik.desired_com_input)
-    feet_port = roles["foot_positions"]
+    com_port, feet_port = roles["desired_com"], roles["foot_positions"]
+    terrain = Terrain.from_config(fb)
+    if terrain.slope_deg != 0.0:  # beyond the paper: the targets on the sloped plane (extensions/terrain.py)
+        slope = systems["slope_targets"] = builder.AddNamedSystem("slope_targets", SlopeTargets(terrain.slope_rad))
+        builder.Connect(com_port, slope.desired_com_input)
+        builder.Connect(feet_port, slope.foot_positions_input)
+        builder.Connect(slope.sole_pitch_output, ik.sole_pitch_input)
+        com_port, feet_port = slope.desired_com_output, slope.foot_positions_output
+    builder.Connect(com_port, ik.desired_com_input)
     # Beyond the paper, between the controller's feet and the IK: the stance correction, then the
     # force difference (each only if configured).
     ik_feet_port = feet_port
     if fb.stance_feedback:
         stance = systems["stance_feedback"] = builder.AddNamedSystem("stance_feedback", StanceFootFeedback())
         builder.Connect(ik_feet_port, stance.foot_positions_input)
-        builder.Connect(estimator.sole_positions_output, stance.sole_positions_input)
+        builder.Connect(measured["sole_positions"], stance.sole_positions_input)
         builder.Connect(roles["support"], stance.support_input)
         ik_feet_port = stance.foot_positions_output
     if fb.force_difference_gain_m_per_ns > 0.0:
@@ -273,7 +325,7 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
         builder.Connect(ik_feet_port, ffd.foot_positions_input)
         builder.Connect(roles["support"], ffd.support_input)
         builder.Connect(systems["zmp_saturator"].desired_zmp_output, ffd.desired_zmp_input)
-        builder.Connect(sensor.foot_normal_forces_output, ffd.foot_normal_forces_input)
+        builder.Connect(measured["foot_normal_forces"], ffd.foot_normal_forces_input)
         ik_feet_port = ffd.foot_positions_output
     builder.Connect(ik_feet_port, ik.foot_positions_input)
     builder.Connect(roles["support"], ik.support_input)
@@ -282,7 +334,7 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
     if feedforward is not None:
         systems["feedforward"] = feedforward
         builder.Connect(ik.mighty_positions_output, feedforward.mighty_positions_input)
-        builder.Connect(roles["desired_com"], feedforward.desired_com_input)
+        builder.Connect(com_port, feedforward.desired_com_input)
         builder.Connect(feet_port, feedforward.foot_positions_input)
         builder.Connect(roles["support"], feedforward.support_input)
         builder.Connect(systems["zmp_saturator"].desired_zmp_output, feedforward.desired_zmp_input)
@@ -326,14 +378,71 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
              + FULL_BODY_LOGGED_PORTS + IK_RESIDUAL_LOGGED_PORTS]  # the IK's pose: the plant state
     ports.append(("plant_state", plant, plant.get_state_output_port(instance)))
     ports.append(("net_actuation", plant, plant.get_net_actuation_output_port(instance)))
+    if sensing:
+        ports.append(("estimated_com_state", "com_filter", "com_state"))
     loggers = add_port_loggers(builder, systems, ports if with_loggers else (), period)
     diagram = builder.Build()
     diagram.set_name("simreg_walk_mighty_dynamic")
     q0 = ik.initial_positions()
+    if terrain.slope_deg != 0.0:
+        q0 = pitched_standing_pose(ik, config, -terrain.slope_rad)
     return FullBodyDiagram(diagram=diagram, config=config, loggers=loggers, plant=plant,
                            scene_graph=scene_graph, model_instance=instance, meshcat=meshcat,
                            visualizer=visualizer, initial_positions=q0,
-                           standing_torso_height_m=float(q0[mighty.torso_z_index(plant)]), controller=controller)
+                           standing_torso_height_m=float(q0[mighty.torso_z_index(plant)]), controller=controller,
+                           plant_inertias=perturbed_inertias(plant, instance, fb.mass_scale, fb.link_com_shift_m,
+                                                             fb.model_error_seed),
+                           terrain=terrain, ik_starts_pitched=terrain.slope_deg != 0.0)
+
+
+#: Standard deviation (m/s^2) of the linear inverted pendulum's acceleration error that the COM filter
+#: of full_body.sensors assumes (the full body is not a point mass).
+COM_FILTER_ACCELERATION_NOISE_MPS2 = 2.0
+
+
+def _add_sensing(builder, config: WalkConfig, plant, instance, feet_bodies) -> dict:
+    """mighty's sensors (plants/sensors.py), the state estimator and the COM filter (full_body.sensors)."""
+    fb = config.full_body
+    soles = [plant.GetFrameByName(mighty.SOLE_FRAMES[side], instance) for side in ("left", "right")]
+    weight = config.mass_kg * config.gravity_mps2
+    attitude = math.radians(fb.attitude_noise_deg)
+    systems, kinematic, wrench = add_sensors(
+        builder, plant, instance, feet_bodies, soles, period_s=config.control_period_s,
+        latency_s=fb.sensor_latency_s, encoder_noise_rad=fb.encoder_noise_rad, attitude_noise_rad=attitude,
+        force_noise_n=fb.foot_force_noise_fraction * weight,
+        moment_noise_nm=fb.foot_force_noise_fraction * weight * 0.05, contact_threshold_n=fb.contact_threshold_n)
+    pivot = 0 if config.first_swing_foot == "right" else 1
+    (lx, ly), (rx, ry) = config.initial_feet
+    kin = systems["state_estimator"] = builder.AddNamedSystem("state_estimator", KinematicStateEstimator(
+        mighty.make_mighty_plant(config.mighty_urdf), period_s=config.control_period_s, initial_pivot=pivot,
+        initial_pivot_position=(lx, ly, 0.0) if pivot == 0 else (rx, ry, 0.0),
+        contact_threshold_n=fb.contact_threshold_n, force_noise_n=fb.foot_force_noise_fraction * weight))
+    builder.Connect(kinematic, kin.kinematic_measurement_input)
+    builder.Connect(wrench, kin.wrench_measurement_input)
+    # The COM's position noise: the attitude's about the pivot sole (the COM height as lever) and the
+    # encoders' through the leg (about 0.35 m of levers in all), at least 0.1 mm.
+    position_noise = math.sqrt((config.com_height_m * attitude) ** 2 + (0.35 * fb.encoder_noise_rad) ** 2
+                               + 1e-8)
+    com_filter = systems["com_filter"] = builder.AddNamedSystem("com_filter", ComKalmanFilter(
+        omega=config.omega, period_s=config.control_period_s, position_noise_m=position_noise,
+        acceleration_noise_mps2=COM_FILTER_ACCELERATION_NOISE_MPS2, latency_s=fb.sensor_latency_s,
+        initial_com_m=config.initial_com_m))
+    builder.Connect(kin.com_position_output, com_filter.com_position_input)
+    builder.Connect(kin.measured_zmp_output, com_filter.measured_zmp_input)
+    return systems
+
+
+def pitched_standing_pose(ik, config: WalkConfig, pitch_rad: float, iterations: int = 200) -> np.ndarray:
+    """The IK's standing pose with both soles pitched by ``pitch_rad`` about y (a slope), from its flat one."""
+    (lx, ly), (rx, ry) = config.initial_feet
+    com = [*config.initial_com_m, config.com_height_m]
+    feet = [lx, ly, 0.0, rx, ry, 0.0]
+    q = ik.initial_positions()
+    for _ in range(iterations):
+        q, com_err, foot_err, ori_err = ik.solve(q, com, feet, (True, True), sole_pitch=(pitch_rad, pitch_rad))
+        if max(com_err, foot_err) < 1e-7 and ori_err < 1e-6:
+            break
+    return q
 
 
 def nominal_schedule(config: WalkConfig, duration_s: float):
@@ -382,9 +491,14 @@ def simulate_mighty_dynamic(walking: FullBodyDiagram, duration_s: float, progres
     z_index = mighty.torso_z_index(plant)
     plant_ctx = {}
 
+    slope = walking.terrain.slope_deg != 0.0
+
     def fall_check(context):
         ctx = plant_ctx.setdefault("c", plant.GetMyContextFromRoot(context))
-        z = plant.GetPositions(ctx)[z_index]
+        q = plant.GetPositions(ctx)
+        z = q[z_index]
+        if slope:  # the torso's height above the sloped plane below it
+            z -= walking.terrain.plane_height(q[z_index - 2])
         if not math.isfinite(z) or z < limit_z:
             return f"torso at {z:.3f} m, below {limit_z:.3f} m"
         return None

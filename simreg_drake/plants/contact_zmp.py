@@ -44,6 +44,42 @@ class _PressureSums:
         return (self.mx / self.total, self.my / self.total)
 
 
+def foot_of_bodies(left_foot_bodies, right_foot_bodies) -> dict:
+    """{body index (int): foot (0 left, 1 right)} of the feet's bodies."""
+    return {int(b.index()): k for k, bodies in enumerate((left_foot_bodies, right_foot_bodies)) for b in bodies}
+
+
+def foot_contacts(results: ContactResults, foot_of: dict):
+    """Each point contact of ``results`` on a foot of ``foot_of`` (:func:`foot_of_bodies`): (foot (0 left,
+    1 right), point x, y, z (m), force on the robot x, y, z (N)), world frame, as plain floats; contacts on
+    no foot are left out.  SimregError for hydroelastic contact."""
+    if results.num_hydroelastic_contacts():
+        raise SimregError("ContactZmpSensor: hydroelastic contact is not supported; "
+                          "use point contact (the sole corner spheres)")
+    for i in range(results.num_point_pair_contacts()):
+        info = results.point_pair_contact_info(i)
+        foot = foot_of.get(int(info.bodyB_index()))  # the contact force is the one on body B
+        sign = 1.0
+        if foot is None:
+            foot, sign = foot_of.get(int(info.bodyA_index())), -1.0
+            if foot is None:
+                continue
+        px, py, pz = info.contact_point().tolist()
+        fx, fy, fz = info.contact_force().tolist()
+        if sign < 0.0:
+            fx, fy, fz = -fx, -fy, -fz
+        yield foot, px, py, pz, fx, fy, fz
+
+
+def contact_forces(results: ContactResults, foot_of: dict):
+    """(points (n, 3), forces on the robot (n, 3), foot index (n,): 0 left, 1 right) of :func:`foot_contacts`."""
+    rows = list(foot_contacts(results, foot_of))
+    if not rows:
+        return np.zeros((0, 3)), np.zeros((0, 3)), np.zeros(0, dtype=int)
+    a = np.array(rows)
+    return a[:, 1:4], a[:, 4:7], a[:, 0].astype(int)
+
+
 class ContactMeasurement(LeafSystem):
     """[ZMP x, y (m), left, right normal force (N), left, right on the ground (1/0)] from contact results.
 
@@ -63,8 +99,7 @@ class ContactMeasurement(LeafSystem):
         super().__init__()
         if contact_threshold_n <= 0:
             raise SimregError(f"contact_threshold_n: must be > 0 N, got {contact_threshold_n}")
-        self._feet = [set(int(b.index()) for b in left_foot_bodies), set(int(b.index()) for b in right_foot_bodies)]
-        self._foot_of = {b: k for k in (0, 1) for b in self._feet[k]}
+        self._foot_of = foot_of_bodies(left_foot_bodies, right_foot_bodies)
         self._threshold = contact_threshold_n
         self.contact_results_input = self.DeclareAbstractInputPort("contact_results",
                                                                    plant.get_contact_results_output_port().Allocate())
@@ -73,24 +108,8 @@ class ContactMeasurement(LeafSystem):
 
     def foot_contacts(self, results: ContactResults):
         """Each point contact on a foot: (foot (0 left, 1 right), point x, y, z (m), force on the robot x, y, z (N)),
-        world frame, as plain floats; contacts on no foot are left out."""
-        if results.num_hydroelastic_contacts():
-            raise SimregError("ContactZmpSensor: hydroelastic contact is not supported; "
-                              "use point contact (the sole corner spheres)")
-        foot_of = self._foot_of
-        for i in range(results.num_point_pair_contacts()):
-            info = results.point_pair_contact_info(i)
-            foot = foot_of.get(int(info.bodyB_index()))  # the contact force is the one on body B
-            sign = 1.0
-            if foot is None:
-                foot, sign = foot_of.get(int(info.bodyA_index())), -1.0
-                if foot is None:
-                    continue
-            px, py, pz = info.contact_point().tolist()
-            fx, fy, fz = info.contact_force().tolist()
-            if sign < 0.0:
-                fx, fy, fz = -fx, -fy, -fz
-            yield foot, px, py, pz, fx, fy, fz
+        world frame, as plain floats; contacts on no foot are left out (:func:`foot_contacts`)."""
+        return foot_contacts(results, self._foot_of)
 
     def _calc(self, context, output):
         # Plain floats and one pass (numpy's per-call cost exceeds the arithmetic on 4 - 8 contacts).
@@ -149,8 +168,4 @@ class ContactZmpSensor(Diagram):
 
     def contact_forces(self, results: ContactResults):
         """(points (n, 3), forces on the robot (n, 3), foot index (n,): 0 left, 1 right) of :meth:`foot_contacts`."""
-        rows = list(self.foot_contacts(results))
-        if not rows:
-            return np.zeros((0, 3)), np.zeros((0, 3)), np.zeros(0, dtype=int)
-        a = np.array(rows)
-        return a[:, 1:4], a[:, 4:7], a[:, 0].astype(int)
+        return contact_forces(results, self.measurement._foot_of)

@@ -5,10 +5,20 @@ sole corner (the sole boxes themselves are kept out of contact with the
 ground, so the soles touch at their four corners, as flat soles on flat
 ground do), Coulomb friction ``full_body.friction``; the 20 joints are
 Drake PD-controlled actuators within the URDF's effort limits.
+
+The realistic plant (each off by default, ``full_body``): the ground of
+:mod:`~simreg_drake.plants.ground` (a slope, uneven tiles), viscous joint
+friction (Drake's joint damping), Coulomb joint friction
+(:class:`~simreg_drake.plants.joint_friction.JointFriction`), the motors'
+reflected rotor inertia taken out for comparison (``rotor_inertia``
+false; the URDF carries it), and model errors set per Context
+(:mod:`~simreg_drake.plants.model_errors`).
 """
 
 import contextlib
 import logging
+
+import numpy as np
 
 from pydrake.geometry import CollisionFilterDeclaration, GeometrySet, HalfSpace, Sphere
 from pydrake.math import RigidTransform
@@ -18,6 +28,8 @@ from pydrake.systems.framework import DiagramBuilder
 
 from ..config import FullBodyConfig
 from . import mighty
+from .ground import Terrain, register_ground
+from .joint_friction import JointFriction
 
 
 @contextlib.contextmanager
@@ -45,7 +57,11 @@ def add_ground_and_sole_contacts(plant, full_body: FullBodyConfig):
     # The ground is rigid point contact; Drake's note that half spaces take no part in deformable
     # contact (which this plant has none of) says nothing to the user.
     with _without_drake_message("Rigid (non-deformable) half spaces"):
-        plant.RegisterCollisionGeometry(plant.world_body(), RigidTransform(), HalfSpace(), "ground", friction)
+        terrain = Terrain.from_config(fb)
+        if terrain.is_flat:
+            plant.RegisterCollisionGeometry(plant.world_body(), RigidTransform(), HalfSpace(), "ground", friction)
+        else:
+            register_ground(plant, terrain, friction)
     r = fb.contact_sphere_radius_m
     bodies = []
     for side in ("left", "right"):
@@ -81,7 +97,12 @@ def add_mighty_dynamic_plant(builder: DiagramBuilder, full_body: FullBodyConfig,
 
     ``full_body.time_step_s``, SAP, point contact on the sole corner spheres
     (:func:`add_ground_and_sole_contacts`), PD-controlled actuators
-    (``full_body.kp_nm_per_rad`` / ``kd_nms_per_rad``).
+    (``full_body.kp_nm_per_rad`` / ``kd_nms_per_rad``).  Joint damping
+    ``full_body.joint_damping_nms_per_rad`` on every revolute joint; without
+    ``full_body.rotor_inertia`` the actuators' rotor inertia is 0; with
+    ``full_body.joint_coulomb_friction_fraction`` a ``joint_friction``
+    (:class:`~simreg_drake.plants.joint_friction.JointFriction`) is added to
+    ``builder`` and drives the plant's applied generalized force.
 
     Output ports not sampled (``use_sampled_output_ports=False``): the
     plant steps in the same discrete update as the controller, so every
@@ -100,6 +121,21 @@ def add_mighty_dynamic_plant(builder: DiagramBuilder, full_body: FullBodyConfig,
     for i in range(plant.num_actuators()):
         plant.get_mutable_joint_actuator(JointActuatorIndex(i)).set_controller_gains(
             PdControllerGains(p=fb.kp_nm_per_rad, d=fb.kd_nms_per_rad))
+    joints = [plant.GetJointByName(name, instance) for name in mighty.JOINT_NAMES]
+    if fb.joint_damping_nms_per_rad > 0.0:
+        for joint in joints:
+            joint.set_default_damping(fb.joint_damping_nms_per_rad)
+    if not fb.rotor_inertia:
+        for i in range(plant.num_actuators()):
+            plant.get_mutable_joint_actuator(JointActuatorIndex(i)).set_default_rotor_inertia(0.0)
     plant.Finalize()
     exclude_sole_boxes_from_contact(scene_graph, plant, sole_bodies)
+    if fb.joint_coulomb_friction_fraction > 0.0:
+        limits = [plant.GetJointActuatorByName(f"{name}_motor", instance).effort_limit()
+                  for name in mighty.JOINT_NAMES]
+        friction = builder.AddNamedSystem("joint_friction", JointFriction(
+            plant, instance, joints, fb.joint_coulomb_friction_fraction * np.array(limits),
+            fb.joint_coulomb_speed_radps))
+        builder.Connect(plant.get_state_output_port(instance), friction.plant_state_input)
+        builder.Connect(friction.generalized_force_output, plant.get_applied_generalized_force_input_port())
     return plant, scene_graph, instance

@@ -1,0 +1,76 @@
+"""Beyond the paper: the controller's targets on a sloped ground (``full_body.ground_slope_deg``).
+
+The paper walks on flat ground.  On a plane z = tan(a) x the linear
+inverted pendulum keeps its form when the COM moves parallel to the plane,
+z_c = h + tan(a) x_c: the horizontal dynamics are x'' = (g / h)(x - p_x)
+with h the height above the ground, whatever a (Kajita's constraint
+plane).  So the regulator, the planner and the transitions work in x, y as
+on flat ground, and :class:`SlopeTargets` only lifts the IK's targets onto
+the plane: the desired COM to h + tan(a) x, each sole's height by
+tan(a) x, and the soles pitched to the plane (-a about y: uphill, the toe
+up).  The controller knows the slope, as a robot knows its terrain map.
+"""
+
+import math
+
+from pydrake.systems.framework import LeafSystem
+
+from ..errors import ConfigError
+
+
+def on_slope(desired_com, foot_positions, slope_rad: float):
+    """(COM (3), feet (6)) lifted onto the plane z = tan(slope) x (m, world)."""
+    k = math.tan(slope_rad)
+    com = [float(v) for v in desired_com]
+    feet = [float(v) for v in foot_positions]
+    com[2] += k * com[0]
+    feet[2] += k * feet[0]
+    feet[5] += k * feet[3]
+    return com, feet
+
+
+class SlopeTargets(LeafSystem):
+    """The IK's COM, sole positions and sole pitches for a ground sloped by ``slope_rad`` along +x (module docstring).
+
+    Pure function of its inputs (:func:`on_slope`); ``sole_pitch`` is the
+    constant (-slope, -slope) (rad about the world y axis, the IK's sign:
+    positive toe down).
+
+    .. pydrake_system::
+
+        name: SlopeTargets
+        input_ports:
+        - desired_com
+        - foot_positions
+        output_ports:
+        - desired_com
+        - foot_positions
+        - sole_pitch
+    """
+
+    def __init__(self, slope_rad: float):
+        super().__init__()
+        if not (math.isfinite(slope_rad) and abs(slope_rad) < 0.5):
+            raise ConfigError(f"SlopeTargets slope_rad: must be finite and below 0.5 rad, got {slope_rad}")
+        self._slope = float(slope_rad)
+        self.desired_com_input = self.DeclareVectorInputPort("desired_com", 3)
+        self.foot_positions_input = self.DeclareVectorInputPort("foot_positions", 6)
+        self.desired_com_output = self.DeclareVectorOutputPort(
+            "desired_com", 3, self._calc_com, prerequisites_of_calc={self.desired_com_input.ticket()})
+        self.foot_positions_output = self.DeclareVectorOutputPort(
+            "foot_positions", 6, self._calc_feet, prerequisites_of_calc={self.foot_positions_input.ticket()})
+        self.sole_pitch_output = self.DeclareVectorOutputPort(
+            "sole_pitch", 2, lambda c, o: o.SetFromVector([-self._slope, -self._slope]),
+            prerequisites_of_calc={self.nothing_ticket()})
+
+    def _calc_com(self, context, output):
+        k = math.tan(self._slope)
+        c = self.desired_com_input.Eval(context)
+        output.SetFromVector([c[0], c[1], c[2] + k * c[0]])
+
+    def _calc_feet(self, context, output):
+        k = math.tan(self._slope)
+        f = self.foot_positions_input.Eval(context).tolist()
+        f[2] += k * f[0]
+        f[5] += k * f[3]
+        output.SetFromVector(f)
