@@ -649,6 +649,17 @@ def realistic(config: "WalkConfig", effects=None) -> "WalkConfig":
     return dataclasses.replace(config, full_body=dataclasses.replace(config.full_body, **fields)).validate()
 
 
+def nominal_plant(config: "WalkConfig") -> "WalkConfig":
+    """``config`` with every field of :data:`REALISTIC_EFFECTS` (and the seeds) at its default: the
+    undisturbed walk on flat ground whose footsteps and timing the baseline's schedule takes."""
+    defaults = FullBodyConfig()
+    names = {k for fields in REALISTIC_EFFECTS.values() for k in fields}
+    names |= {"joint_coulomb_speed_radps", "sensor_seed", "model_error_seed", "ground_seed", "ground_bump_size_m",
+              "sensor_latency_s", "encoder_noise_rad", "attitude_noise_deg", "foot_force_noise_fraction", "sensors"}
+    return dataclasses.replace(config, full_body=dataclasses.replace(
+        config.full_body, **{k: getattr(defaults, k) for k in names})).validate()
+
+
 def _finite(v) -> bool:
     """A finite number: not a bool (``float(True)`` is 1, so ``com_height_m=True`` would pass), not NaN or inf."""
     if isinstance(v, bool):

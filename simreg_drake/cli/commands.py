@@ -7,7 +7,7 @@ import sys
 import time
 from pathlib import Path
 
-from ..config import WalkConfig, dump_config, load_config
+from ..config import WalkConfig, dump_config, load_config, realistic
 from ..core.command import command_schedule
 from ..core.push import parse_push
 from ..errors import ConfigError, IkUnreachableWarning, SimregError
@@ -44,6 +44,7 @@ def _check_duration(duration_s):
 def config_from_args(args, spec, base: WalkConfig | None = None) -> WalkConfig:
     """The run's configuration: the model's preset (or ``base``), ``--config`` over it, the options over that."""
     base = spec.preset() if base is None else base
+    base = _realistic_base(args, spec, base)
     cfg = load_config(args.config, defaults=base) if args.config else base
     overrides = {}
     for name, field in (("steps", "steps"), ("stride", "stride_m"), ("reading", "reading"), ("urdf", "mighty_urdf")):
@@ -92,6 +93,15 @@ def walk_command_from_args(args, spec):
 
 INTERACTIVE_DURATION_S = 600.0
 """``walk --interactive`` without ``--duration`` runs this long (s), or until Ctrl-C."""
+
+
+def _realistic_base(args, spec, base: WalkConfig) -> WalkConfig:
+    """``base`` with the realistic plant (``--realistic``; the full-body model only)."""
+    if not getattr(args, "realistic", False):
+        return base
+    if spec.name != "mighty-dynamic":
+        raise ConfigError(f"--realistic: only with --model mighty-dynamic (the full body), not {spec.name}")
+    return realistic(base)
 
 
 def cmd_walk(args) -> int:
@@ -179,7 +189,7 @@ def _sweep_setup(args):
     _check_duration(args.duration)
     if args.dask and args.jobs != 1:
         raise SimregError("--jobs: not with --dask (the cluster's workers run the trials)")
-    base = spec.trial_preset()
+    base = _realistic_base(args, spec, spec.trial_preset())
     cfg = load_config(args.config, defaults=base) if args.config else base
     controllers = [spec.check_controller(c) for c in dict.fromkeys(args.controller or CONTROLLERS)]
     out = Path(args.out)
@@ -231,7 +241,8 @@ def cmd_monte_carlo(args) -> int:
                                            write_trials_csv)
     spec, cfg, controllers, out = _sweep_setup(args)
     settings = MonteCarloSettings(trials=args.trials, seed=args.seed, max_impulse_ns=args.max_impulse,
-                                  mass_error=args.mass_error, com_height_error=args.height_error).validate()
+                                  mass_error=args.mass_error, com_height_error=args.height_error,
+                                  plant_draws=args.realistic).validate()
     if (settings.mass_error or settings.com_height_error) and not spec.model_errors:
         raise ConfigError(f"--mass-error / --height-error: model errors are not available for --model {spec.name}")
     specs = monte_carlo_specs(spec.name, controllers, settings, cfg, args.duration)

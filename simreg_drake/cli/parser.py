@@ -129,6 +129,10 @@ def build_parser() -> Parser:
     w.add_argument("--push", action="append", default=[], metavar="T,FX,FY,DURATION",
                    help="push the COM with a horizontal force FX, FY (N, world) from T for DURATION (s); "
                         f"repeatable ({pushers})")
+    w.add_argument("--realistic", action="store_true",
+                   help="the realistic plant (mighty-dynamic): joint friction, sensor noise and latency, model errors, "
+                        "ground friction 0.5, a 3 deg slope and +-3 mm bumps (config.realistic(); docs/full_body.md); "
+                        "a --config file's fields go over it")
     w.add_argument("--controller", choices=CONTROLLERS, default="simreg",
                    help="simreg: the simulated regulator (default); zmp-preview: the time-slaved baseline "
                         "(Drake's ZmpPlanner on the undisturbed simreg walk's footsteps; "
@@ -200,3 +204,8 @@ def _add_sweep_parsers(sub):
                    help="plant mass scaled by a factor uniform in [1-F, 1+F] (default 0; the controller keeps its own)")
     m.add_argument("--height-error", type=_float("--height-error"), default=0.0, metavar="F",
                    help="plant COM height scaled by a factor uniform in [1-F, 1+F] (default 0)")
+    m.add_argument("--realistic", action="store_true",
+                   help="mighty-dynamic: the trials on the realistic plant (as walk --realistic), each trial drawing "
+                        "its own plant mass (within the configured error), links' COM shifts, sensor noise, bumps and "
+                        "slope (uniform within the configured one, uphill or downhill); the same draws for every "
+                        "controller")

@@ -1,13 +1,21 @@
-"""Monte Carlo of push recovery: random pushes and model errors, the same draws for every controller."""
+"""Monte Carlo of push recovery: random pushes and model errors, the same draws for every controller.
+
+With ``plant_draws`` (``monte-carlo --realistic``, the full body) each trial
+also draws its own realistic plant (:func:`draw_plant`): the plant's mass
+within the configured error, the links' COM shifts, the sensors' noise and
+the bumps (new seeds), and the slope uniform within the configured one,
+uphill or downhill.
+"""
 
 import csv
+import dataclasses
 import math
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from ..config import WalkConfig
+from ..config import WalkConfig, nominal_plant
 from ..core.push import Push
 from ..errors import ConfigError
 from ..sim.outputs import atomic_write
@@ -27,6 +35,8 @@ class MonteCarloSettings:
     """Plant mass scaled by a factor uniform in [1 - this, 1 + this] (the controller keeps its mass)."""
     com_height_error: float = 0.0
     """Plant COM height scaled by a factor uniform in [1 - this, 1 + this]."""
+    plant_draws: bool = False
+    """Each trial draws its own realistic plant from the configuration's effects (:func:`draw_plant`)."""
 
     def validate(self) -> "MonteCarloSettings":
         if isinstance(self.trials, bool) or not isinstance(self.trials, int) or not 1 <= self.trials <= 10 ** 6:
@@ -53,7 +63,7 @@ def monte_carlo_specs(model: str, controllers, settings: MonteCarloSettings, con
     config = (config or spec.trial_preset()).validate()
     controllers = [spec.check_controller(check_controller(c)) for c in controllers]
     duration = spec.trial_duration_s if duration_s is None else duration_s
-    nominal = nominal_result(model, config, duration)
+    nominal = nominal_result(model, nominal_plant(config) if settings.plant_draws else config, duration)
     ev = nominal.events
     events = nominal_events(nominal)
     t0 = next(e["t"] for e in ev if e["event"] == "liftoff")
@@ -65,13 +75,32 @@ def monte_carlo_specs(model: str, controllers, settings: MonteCarloSettings, con
     t_push = rng.uniform(t0, t1, n)
     mass = 1.0 + settings.mass_error * rng.uniform(-1.0, 1.0, n)
     height = 1.0 + settings.com_height_error * rng.uniform(-1.0, 1.0, n)
+    # Drawn after the pushes, so a run with plant_draws has the same pushes as one without.
+    plants = [draw_plant(config, rng) for _ in range(n)] if settings.plant_draws else [config] * n
     specs = []
     for i in range(n):
         push = Push.from_impulse(float(t_push[i]), float(impulse[i]), float(direction[i]), PUSH_DURATION_S)
         for c in controllers:
-            specs.append(TrialSpec(model, c, config, (push,), float(mass[i]), float(height[i]), duration, (i,),
+            specs.append(TrialSpec(model, c, plants[i], (push,), float(mass[i]), float(height[i]), duration, (i,),
                                    nominal_events=events))
     return specs
+
+
+def draw_plant(config: WalkConfig, rng) -> WalkConfig:
+    """One trial's realistic plant from the effects ``config`` has on (its ``full_body``), drawn with ``rng``.
+
+    The plant's mass scale uniform in [1 - e, 1 + e] with e = |mass_scale - 1|;
+    the slope uniform in [-|a|, |a|] (deg, a = ground_slope_deg: uphill or
+    downhill); new seeds for the links' COM shifts, the sensors' noise and the
+    bumps (each effect keeps its configured size).
+    """
+    fb = config.full_body
+    e, a = abs(fb.mass_scale - 1.0), abs(fb.ground_slope_deg)
+    seeds = rng.integers(0, 2 ** 31, 3)
+    drawn = dataclasses.replace(
+        fb, mass_scale=float(1.0 + e * rng.uniform(-1.0, 1.0)), ground_slope_deg=float(a * rng.uniform(-1.0, 1.0)),
+        model_error_seed=int(seeds[0]), sensor_seed=int(seeds[1]), ground_seed=int(seeds[2]))
+    return dataclasses.replace(config, full_body=drawn).validate()
 
 
 def wilson_interval(k: int, n: int, z: float = 1.959963984540054) -> tuple[float, float]:
@@ -88,7 +117,7 @@ def wilson_interval(k: int, n: int, z: float = 1.959963984540054) -> tuple[float
 TRIAL_COLUMNS = ("trial", "controller", "t_s", "impulse_ns", "direction_deg", "fx_n", "fy_n", "duration_s",
                  "plant_mass_kg", "plant_com_height_m", "survived", "fell", "nan", "final_speed_mps",
                  "final_com_in_support", "steps", "max_com_zmp_distance_m", "error", "wall_time_s",
-                 "recovery_steps")
+                 "recovery_steps", "slope_deg", "model_error_seed", "sensor_seed", "ground_seed")
 
 
 def trial_rows(specs, outcomes):
@@ -98,12 +127,15 @@ def trial_rows(specs, outcomes):
                "t_s": p.t_s if p else "", "impulse_ns": p.impulse_ns if p else 0.0,
                "direction_deg": p.direction_deg if p else "", "fx_n": p.fx_n if p else 0.0,
                "fy_n": p.fy_n if p else 0.0, "duration_s": p.duration_s if p else "",
-               "plant_mass_kg": s.config.mass_kg * s.mass_scale,
+               "plant_mass_kg": s.config.mass_kg * s.mass_scale * s.config.full_body.mass_scale,
                "plant_com_height_m": s.config.com_height_m * s.com_height_scale,
                "survived": int(o.survived), "fell": int(o.fell), "nan": int(o.nan),
                "final_speed_mps": o.final_speed_mps, "final_com_in_support": int(o.final_com_in_support),
                "steps": o.steps, "max_com_zmp_distance_m": o.max_com_zmp_distance_m, "error": o.error,
-               "wall_time_s": o.wall_time_s, "recovery_steps": o.recovery_steps}
+               "wall_time_s": o.wall_time_s, "recovery_steps": o.recovery_steps,
+               "slope_deg": s.config.full_body.ground_slope_deg,
+               "model_error_seed": s.config.full_body.model_error_seed,
+               "sensor_seed": s.config.full_body.sensor_seed, "ground_seed": s.config.full_body.ground_seed}
 
 
 def write_trials_csv(specs, outcomes, path: Path) -> None:

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..config import WalkConfig, dump_config
+from ..config import WalkConfig, dump_config, nominal_plant
 from ..core.gait import GaitState, support_region
 from ..core.polygon import point_in_polygon
 from ..core.push import validate_pushes
@@ -179,8 +179,9 @@ def trial_diagram(spec: TrialSpec):
         schedule = None
         if spec.controller == "zmp-preview":
             from ..baseline.schedule import FootstepSchedule
+            # The undisturbed walk's footsteps: on the nominal plant (a realistic trial's draws are the plant's).
             events = (_events_of(spec.nominal_events) if spec.nominal_events
-                      else nominal_result(spec.model, spec.config, duration).events)
+                      else nominal_result(spec.model, nominal_plant(spec.config), duration).events)
             schedule = FootstepSchedule.from_events(events, spec.config.initial_feet, spec.config.first_swing_foot)
         if len(cache) >= 64:  # model errors make every key new: keep the memory bounded
             cache.clear()
