@@ -60,10 +60,14 @@ class ComKalmanFilter(LeafSystem):
     Inputs ``com_position`` (3, m, world; z unused) and ``measured_zmp``
     (2, m; NaN with no load: then no pendulum acceleration).  Discrete
     state [x, xdot, y, ydot, last ZMP x, y, initialised], updated every
-    ``period_s`` with the posterior; output ``com_state``, the posterior at
-    the measurement's time (a pure function of the state and the inputs)
-    predicted over ``latency_s``.  The first tick takes the measured
-    position at rest.  ``omega`` = sqrt(g / z) (1/s).
+    ``period_s`` with the posterior and the ZMP measured that tick; output
+    ``com_state``, the posterior at the measurement's time predicted over
+    ``latency_s`` with the last tick's ZMP: a function of the state and of
+    ``com_position`` only (the ZMP comes from the contact forces, which the
+    plant computes with the servo targets; were the COM state to feed
+    through from them, every evaluation of the continuous IP observer's
+    derivatives would solve the IK and the contact again).  The first tick
+    takes the measured position at rest.  ``omega`` = sqrt(g / z) (1/s).
 
     .. pydrake_system::
 
@@ -93,7 +97,7 @@ class ComKalmanFilter(LeafSystem):
         self._state_index = self.DeclareDiscreteState(BasicVector([x0, 0.0, y0, 0.0, x0, y0, 0.0]))
         self.posterior_cache = self.DeclareCacheEntry(
             "posterior", ValueProducer(allocate=lambda: AbstractValue.Make(np.zeros(6)), calc=self._calc_posterior),
-            prerequisites_of_calc={self.xd_ticket(), self.all_input_ports_ticket()})
+            prerequisites_of_calc={self.xd_ticket(), self.com_position_input.ticket()})
         self.com_state_output = self.DeclareVectorOutputPort(
             "com_state", 4, self._calc_com_state, prerequisites_of_calc={self.posterior_cache.ticket()})
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
@@ -106,7 +110,6 @@ class ComKalmanFilter(LeafSystem):
     def _calc_posterior(self, context, value):
         x = context.get_discrete_state(self._state_index).get_value()
         y = self.com_position_input.Eval(context)
-        p = self.measured_zmp_input.Eval(context)
         out = np.empty(6)
         for axis in (0, 1):
             s = x[2 * axis:2 * axis + 2]
@@ -117,7 +120,8 @@ class ComKalmanFilter(LeafSystem):
                 pred = self._A @ s + self._B * p_prev
                 post = pred + self._K * (y[axis] - pred[0])
             out[2 * axis:2 * axis + 2] = post
-            out[4 + axis] = p[axis] if math.isfinite(p[axis]) else post[0]
+            # The ZMP that drives the prediction over the latency: the last tick's.
+            out[4 + axis] = x[4 + axis] if x[6] > 0.5 and math.isfinite(x[4 + axis]) else post[0]
         value.set_value(out)
 
     def _calc_com_state(self, context, output):
@@ -127,5 +131,8 @@ class ComKalmanFilter(LeafSystem):
         output.SetFromVector([sx[0], sy[0], sx[1], sy[1]])
 
     def _update(self, context, discrete_state):
-        post = self.posterior_cache.Eval(context)
+        post = self.posterior_cache.Eval(context).copy()
+        p = self.measured_zmp_input.Eval(context)
+        for axis in (0, 1):
+            post[4 + axis] = p[axis] if math.isfinite(p[axis]) else post[2 * axis]
         discrete_state.get_mutable_vector(self._state_index).SetFromVector([*post, 1.0])

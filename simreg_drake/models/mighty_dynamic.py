@@ -44,7 +44,6 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from pydrake.common import RandomGenerator
 from pydrake.geometry import Meshcat, MeshcatVisualizer, Role
 from pydrake.multibody.meshcat import ContactVisualizer, ContactVisualizerParams
 from pydrake.multibody.tree import JointActuatorIndex
@@ -179,7 +178,7 @@ class FullBodyDiagram(WalkingDiagram):
 
     def initialize(self, context) -> None:
         """Feet filters at rest, the plant standing in the IK's initial pose, servo targets on it; the
-        plant's model errors, the sensors' seed and their delay line filled with the first measurement."""
+        plant's model errors and the sensors' delay lines filled with the first measurement."""
         if self.controller == "simreg":  # the baseline's scheduled feet start at rest by default
             initialize_feet(self, context)
         q0 = self.initial_positions
@@ -192,10 +191,6 @@ class FullBodyDiagram(WalkingDiagram):
         if self.ik_starts_pitched:
             ik = self.system("ik_observer")
             ik.set_positions(ik.GetMyMutableContextFromRoot(context), q0)
-        if self.has_system("sensor_noise"):
-            noise = self.system("sensor_noise")
-            noise.SetRandomContext(noise.GetMyMutableContextFromRoot(context),
-                                   RandomGenerator(self.config.full_body.sensor_seed))
         if self.has_system("kinematic_latency"):
             # The delay lines start full of the first measurement: the kinematic one first (the wrenches'
             # contact results need the servo targets, hence the IK, hence the kinematic measurement).
@@ -410,7 +405,7 @@ def _add_sensing(builder, config: WalkConfig, plant, instance, feet_bodies) -> d
         builder, plant, instance, feet_bodies, soles, period_s=config.control_period_s,
         latency_s=fb.sensor_latency_s, encoder_noise_rad=fb.encoder_noise_rad, attitude_noise_rad=attitude,
         force_noise_n=fb.foot_force_noise_fraction * weight,
-        moment_noise_nm=fb.foot_force_noise_fraction * weight * 0.05, contact_threshold_n=fb.contact_threshold_n)
+        moment_noise_nm=fb.foot_force_noise_fraction * weight * 0.05, seed=fb.sensor_seed)
     pivot = 0 if config.first_swing_foot == "right" else 1
     (lx, ly), (rx, ry) = config.initial_feet
     kin = systems["state_estimator"] = builder.AddNamedSystem("state_estimator", KinematicStateEstimator(

@@ -16,9 +16,10 @@ latency, through the state estimator
   its noise: the joint angles ``encoder_noise_rad``,
   the attitude a rotation by ``attitude_noise_rad`` about each torso axis,
   the normal forces ``force_noise_n`` and the moments ``moment_noise_nm``
-  (standard deviations; the noise is a standard normal vector input, from a
-  Drake ``RandomSource`` seeded per run).
-* :func:`add_sensors`: those two, the ``RandomSource`` and, for a latency,
+  (standard deviations; the noise is a standard normal vector input, from
+  :class:`SensorNoise`).
+* :class:`SensorNoise`: seeded white Gaussian noise, one sample a tick.
+* :func:`add_sensors`: those three and, for a latency,
   Drake's ``DiscreteTimeDelay`` on each vector: the controller's update at
   tick k reads the measurement of the state at tick k - latency / period
   (the delay line samples once a tick, which is one tick of the latency,
@@ -33,11 +34,10 @@ would be an algebraic loop through the IK.
 import math
 
 import numpy as np
-from pydrake.common import RandomDistribution
-from pydrake.math import RotationMatrix
 from pydrake.common.eigen_geometry import Quaternion
-from pydrake.systems.framework import LeafSystem
-from pydrake.systems.primitives import DiscreteTimeDelay, RandomSource
+from pydrake.math import RotationMatrix
+from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.systems.primitives import DiscreteTimeDelay
 
 from ..errors import ConfigError
 from . import mighty
@@ -110,6 +110,45 @@ class FootWrenchSensor(LeafSystem):
                 f_S, m_S = R_SW @ f_W, R_SW @ m_W
                 out[3 * k:3 * k + 3] = (f_S[2], m_S[0], m_S[1])
         output.SetFromVector(out)
+
+
+def noise_sample(seed: int, tick: int, size: int) -> np.ndarray:
+    """The standard normal sample (size,) of control tick ``tick`` for ``seed``: a pure function of both
+    (numpy's counter-based Philox generator keyed on the seed, its counter the tick)."""
+    return np.random.Generator(np.random.Philox(key=int(seed), counter=[int(tick), 0, 0, 0])).standard_normal(size)
+
+
+class SensorNoise(LeafSystem):
+    """Seeded white Gaussian noise: ``noise`` (``size`` standard normal samples), a new sample every ``period_s``.
+
+    Discrete state [tick, sample]: the sample of tick k is
+    :func:`noise_sample` (``seed``, k), so a run is reproducible from its
+    seed and two Contexts do not share a generator.  A discrete (not an
+    unrestricted) update, so the sample changes in the same update as the
+    controller's blocks (which then solve once a tick).
+
+    .. pydrake_system::
+
+        name: SensorNoise
+        output_ports:
+        - noise
+    """
+
+    def __init__(self, size: int, period_s: float, seed: int):
+        super().__init__()
+        if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+            raise ConfigError(f"SensorNoise seed: must be an integer >= 0, got {seed!r}")
+        self._size, self._seed = int(size), int(seed)
+        self._state_index = self.DeclareDiscreteState(BasicVector([0.0, *noise_sample(self._seed, 0, self._size)]))
+        self.noise_output = self.DeclareVectorOutputPort(
+            "noise", self._size, lambda c, o: o.SetFromVector(c.get_discrete_state(self._state_index).get_value()[1:]),
+            prerequisites_of_calc={self.xd_ticket()})
+        self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
+
+    def _update(self, context, discrete_state):
+        k = int(context.get_discrete_state(self._state_index).GetAtIndex(0)) + 1
+        discrete_state.get_mutable_vector(self._state_index).SetFromVector(
+            [float(k), *noise_sample(self._seed, k, self._size)])
 
 
 class RobotSensors(LeafSystem):
@@ -202,13 +241,12 @@ def _exp_so3(w) -> np.ndarray:
 
 def add_sensors(builder, plant, model_instance, feet_bodies, sole_frames, *, period_s: float,
                 latency_s: float, encoder_noise_rad: float, attitude_noise_rad: float, force_noise_n: float,
-                moment_noise_nm: float, contact_threshold_n: float):
+                moment_noise_nm: float, seed: int = 0):
     """Adds mighty's sensors to ``builder`` and wires them to ``plant``; returns (systems by name, the
     kinematic measurement output port, the wrench measurement output port).
 
     Systems: ``foot_wrench_sensor`` (:class:`FootWrenchSensor`),
-    ``sensor_noise`` (a Gaussian ``RandomSource`` sampled every
-    ``period_s``; seed it per run with ``SetRandomContext``),
+    ``sensor_noise`` (:class:`SensorNoise` of ``seed``, sampled every ``period_s``),
     ``robot_sensors`` (:class:`RobotSensors`) and, for ``latency_s`` > 0,
     ``kinematic_latency`` and ``wrench_latency`` (``DiscreteTimeDelay`` s of
     latency_s / period_s - 1 updates: with their sampling, a latency of
@@ -224,8 +262,7 @@ def add_sensors(builder, plant, model_instance, feet_bodies, sole_frames, *, per
         plant, model_instance, feet_bodies["left"], feet_bodies["right"], sole_frames))
     builder.Connect(plant.get_contact_results_output_port(), wrench.contact_results_input)
     builder.Connect(plant.get_state_output_port(model_instance), wrench.plant_state_input)
-    noise = s["sensor_noise"] = builder.AddNamedSystem(
-        "sensor_noise", RandomSource(RandomDistribution.kGaussian, NOISE_SIZE, period_s))
+    noise = s["sensor_noise"] = builder.AddNamedSystem("sensor_noise", SensorNoise(NOISE_SIZE, period_s, seed))
     sensors = s["robot_sensors"] = builder.AddNamedSystem("robot_sensors", RobotSensors(
         plant, model_instance, encoder_noise_rad=encoder_noise_rad, attitude_noise_rad=attitude_noise_rad,
         force_noise_n=force_noise_n, moment_noise_nm=moment_noise_nm))

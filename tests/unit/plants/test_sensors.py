@@ -4,7 +4,6 @@ import math
 
 import numpy as np
 import pytest
-from pydrake.common import RandomGenerator
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, VectorLogSink
@@ -18,7 +17,7 @@ from simreg_drake.plants.sensors import JOINTS, KINEMATIC_SIZE, QUATERNION, Robo
 PERIOD = 0.001
 
 
-def _sensed_plant(latency_s=0.0, encoder=0.0, attitude=0.0, force=0.0, moment=0.0):
+def _sensed_plant(latency_s=0.0, encoder=0.0, attitude=0.0, force=0.0, moment=0.0, seed=0):
     """mighty's plant standing in its IK pose with its servos holding it, the sensors and loggers of truth and measurement."""
     builder = DiagramBuilder()
     plant, _, instance = add_mighty_dynamic_plant(builder, FullBodyConfig())
@@ -27,7 +26,7 @@ def _sensed_plant(latency_s=0.0, encoder=0.0, attitude=0.0, force=0.0, moment=0.
     soles = [plant.GetFrameByName(mighty.SOLE_FRAMES[s]) for s in ("left", "right")]
     systems, kin, wrench = add_sensors(builder, plant, instance, feet, soles, period_s=PERIOD, latency_s=latency_s,
                                        encoder_noise_rad=encoder, attitude_noise_rad=attitude, force_noise_n=force,
-                                       moment_noise_nm=moment, contact_threshold_n=2.0)
+                                       moment_noise_nm=moment, seed=seed)
     ik_plant = mighty.make_mighty_plant()
     q0 = mighty.standing_pose(ik_plant, ik_plant.CreateDefaultContext(), 0.26, mighty.ANKLE_Y_M)
     joints_q = [plant.GetJointByName(n).position_start() for n in mighty.JOINT_NAMES]
@@ -45,12 +44,10 @@ def _sensed_plant(latency_s=0.0, encoder=0.0, attitude=0.0, force=0.0, moment=0.
     return diagram, plant, systems, logs, q0, joints_q
 
 
-def _run(diagram, plant, systems, logs, q0, duration, seed=0):
+def _run(diagram, plant, systems, logs, q0, duration):
     sim = Simulator(diagram)
     ctx = sim.get_mutable_context()
     plant.SetPositions(plant.GetMyMutableContextFromRoot(ctx), q0)
-    noise = systems["sensor_noise"]
-    noise.SetRandomContext(noise.GetMyMutableContextFromRoot(ctx), RandomGenerator(seed))
     sim.AdvanceTo(duration)
     return {name: log.FindLog(ctx).data().T for name, log in logs.items()}
 
@@ -82,8 +79,8 @@ def test_no_latency_reads_the_same_tick():
 def test_noise_levels_and_seeds():
     """Encoder, attitude and force noise have the configured standard deviations; the seed makes them reproducible."""
     diagram, plant, systems, logs, q0, joints_q = _sensed_plant(encoder=1e-3, attitude=math.radians(0.5),
-                                                                force=1.1, moment=0.05)
-    data = _run(diagram, plant, systems, logs, q0, 0.4, seed=3)
+                                                                force=1.1, moment=0.05, seed=3)
+    data = _run(diagram, plant, systems, logs, q0, 0.4)
     e = data["kinematic"][:, JOINTS] - data["truth"][:, joints_q]
     assert np.std(e) == pytest.approx(1e-3, rel=0.05)
     assert abs(np.mean(e)) < 1e-4
@@ -100,8 +97,8 @@ def test_noise_levels_and_seeds():
     f = data["wrench"] - data["true_wrench"]
     assert np.std(f[:, [0, 3]]) == pytest.approx(1.1, rel=0.1)
     assert np.std(f[:, [1, 2, 4, 5]]) == pytest.approx(0.05, rel=0.1)
-    again = _run(diagram, plant, systems, logs, q0, 0.05, seed=3)
-    other = _run(diagram, plant, systems, logs, q0, 0.05, seed=4)
+    again = _run(diagram, plant, systems, logs, q0, 0.05)
+    other = _run(*_sensed_plant(encoder=1e-3, attitude=math.radians(0.5), force=1.1, moment=0.05, seed=4)[0:5], 0.05)
     n = len(again["kinematic"])
     assert np.array_equal(again["kinematic"], data["kinematic"][:n])
     assert not np.allclose(other["kinematic"], data["kinematic"][:n])
@@ -116,7 +113,7 @@ def test_foot_wrenches_carry_the_weight_and_give_the_contact_zmp():
     soles = [plant.GetFrameByName(mighty.SOLE_FRAMES[s]) for s in ("left", "right")]
     systems, _, _ = add_sensors(builder, plant, instance, feet, soles, period_s=PERIOD, latency_s=0.0,
                                 encoder_noise_rad=0.0, attitude_noise_rad=0.0, force_noise_n=0.0,
-                                moment_noise_nm=0.0, contact_threshold_n=2.0)
+                                moment_noise_nm=0.0)
     zmp = builder.AddSystem(ContactZmpSensor(plant, feet["left"], feet["right"]))
     builder.Connect(plant.get_contact_results_output_port(), zmp.contact_results_input)
     ik_plant = mighty.make_mighty_plant()

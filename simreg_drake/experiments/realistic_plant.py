@@ -1,0 +1,112 @@
+"""The full body on the realistic plant: each effect alone on the walk, and standing with all of them.
+
+    python -m simreg_drake.experiments.realistic_plant [--effects NAME ...] [--stride S] [--steps N]
+        [--duration T] [--stand-s T] [--no-stand] [--json FILE]
+
+For each effect of :data:`~simreg_drake.config.REALISTIC_EFFECTS` (and the
+downhill slope, ``slope_down``: -3 deg) alone at its documented level, the
+walk of :func:`~simreg_drake.models.mighty_dynamic.mighty_dynamic_walk_config`
+(its stride and steps unless given): whether it fell (and when), the steps
+taken, the largest landing error, the measured - desired ZMP (RMS, max), the
+lowest torso height as a fraction of standing and the real-time factor.
+Then standing ``--stand-s`` s with every effect on (``--realistic``): the
+COM's drift from its first position.  Each line is printed as it is measured.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import math
+import sys
+import time
+import warnings
+
+from ..config import REALISTIC_EFFECTS, WalkConfig, realistic
+from ..errors import ConfigError
+
+#: The effects measured alone: every realistic effect, and the slope downhill besides uphill.
+EFFECTS = tuple(REALISTIC_EFFECTS) + ("slope_down",)
+
+
+def effect_config(base: WalkConfig, effect: str) -> WalkConfig:
+    """``base`` with one effect on at its documented level (``slope_down``: the slope at -3 deg); ``none``:
+    ``base``.  ConfigError naming the accepted names for another."""
+    if effect == "none":
+        return base
+    if effect == "slope_down":
+        up = realistic(base, ["slope"])
+        return dataclasses.replace(up, full_body=dataclasses.replace(
+            up.full_body, ground_slope_deg=-up.full_body.ground_slope_deg)).validate()
+    if effect not in REALISTIC_EFFECTS:
+        raise ConfigError(f"--effects: each must be one of {', '.join(('none',) + EFFECTS)}, got {effect!r}")
+    return realistic(base, [effect])
+
+
+def measure(config: WalkConfig, duration_s: float) -> dict:
+    """One full-body run of ``config``: the figures of the module docstring."""
+    from ..models.mighty_dynamic import run_mighty_dynamic_walk
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        r = run_mighty_dynamic_walk(config, duration_s, record=False)
+    s = r.summary()
+    return {"fell": s["fell"], "fall_time_s": s["fall_time_s"], "fall_reason": s["fall_reason"],
+            "steps": s["steps"], "max_landing_error_m": s["max_landing_error_m"],
+            "zmp_error_rms_m": s["zmp_error_rms_m"], "zmp_error_max_m": s["zmp_error_max_m"],
+            "min_torso_height_fraction": s["min_torso_height_fraction"], "com_drift_m": s["com_drift_m"],
+            "final_com_speed_mps": s["final_com_speed"], "real_time_factor": s["real_time_factor"]}
+
+
+def _line(name: str, m: dict) -> str:
+    fell = f"FELL at {m['fall_time_s']:.2f} s ({m['fall_reason']})" if m["fell"] else "no fall"
+    return (f"{name:>18}: {fell}, {m['steps']} steps, landings within {1e3 * m['max_landing_error_m']:.1f} mm, "
+            f"ZMP error {1e3 * m['zmp_error_rms_m']:.1f} mm RMS / {1e3 * m['zmp_error_max_m']:.0f} mm max, "
+            f"torso >= {100 * m['min_torso_height_fraction']:.1f} %, COM drift {1e3 * m['com_drift_m']:.2f} mm, "
+            f"real-time factor {m['real_time_factor']:.2f}")
+
+
+def main(argv=None) -> int:
+    from ..models.mighty_dynamic import mighty_dynamic_walk_config
+    p = argparse.ArgumentParser(prog="python -m simreg_drake.experiments.realistic_plant", description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--effects", nargs="+", default=None, metavar="NAME",
+                   help=f"the effects to walk with, one at a time (default: all: {', '.join(EFFECTS)}; "
+                        "none: the nominal plant)")
+    p.add_argument("--stride", type=float, default=None, help="stride (m; default the model's)")
+    p.add_argument("--steps", type=int, default=None, help="steps (default the model's, 20)")
+    p.add_argument("--duration", type=float, default=15.0, help="simulated time of each walk (s, default 15)")
+    p.add_argument("--stand-s", type=float, default=10.0, help="standing time with every effect (s, default 10)")
+    p.add_argument("--no-stand", action="store_true", help="skip the standing run")
+    p.add_argument("--json", metavar="FILE", help="write every figure to FILE")
+    args = p.parse_args(argv)
+    base = mighty_dynamic_walk_config()
+    over = {k: v for k, v in (("stride_m", args.stride), ("steps", args.steps)) if v is not None}
+    try:
+        base = dataclasses.replace(base, **over).validate()
+        configs = {e: effect_config(base, e) for e in (args.effects or EFFECTS)}
+        for name, value in (("--duration", args.duration), ("--stand-s", args.stand_s)):
+            if not (math.isfinite(value) and value > 0):
+                raise ConfigError(f"{name}: must be > 0 s, got {value}")
+    except ConfigError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    out = {"stride_m": base.stride_m, "steps": base.steps, "duration_s": args.duration, "walks": {}}
+    print(f"walk: {base.steps} steps of {base.stride_m} m, {args.duration:g} s, each effect alone", flush=True)
+    t0 = time.perf_counter()
+    for name, cfg in configs.items():
+        m = out["walks"][name] = measure(cfg, args.duration)
+        print(_line(name, m), flush=True)
+    if not args.no_stand:
+        stand = dataclasses.replace(realistic(base), steps=0).validate()
+        m = out["standing_all_effects"] = measure(stand, args.stand_s)
+        print(_line(f"standing {args.stand_s:g} s, all", m), flush=True)
+    out["wall_time_s"] = time.perf_counter() - t0
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(out, f, indent=1)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
