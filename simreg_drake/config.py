@@ -148,7 +148,8 @@ class FullBodyConfig:
     sensor's full scale), and on its two moments, as that fraction of m g
     times 0.05 m.  Realistic: 0.02."""
     sensor_seed: int = 0
-    """Seed of the sensors' noise (Drake ``RandomSource``, seeded per run)."""
+    """Seed of the sensors' noise (:class:`~simreg_drake.plants.sensors.SensorNoise`: the same seed, the
+    same noise tick by tick)."""
     mass_scale: float = 1.0
     """Model error the controller does not know: the plant's link masses (and
     inertias) scaled by this, so its total mass is this times mighty's.

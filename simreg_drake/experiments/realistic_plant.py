@@ -3,8 +3,10 @@
     python -m simreg_drake.experiments.realistic_plant [--effects NAME ...] [--stride S] [--steps N]
         [--duration T] [--stand-s T] [--no-stand] [--json FILE]
 
-For each effect of :data:`~simreg_drake.config.REALISTIC_EFFECTS` (and the
-downhill slope, ``slope_down``: -3 deg) alone at its documented level, the
+For each effect of :data:`~simreg_drake.config.REALISTIC_EFFECTS` alone at its
+documented level (and besides: ``slope_down``, the slope at -3 deg;
+``sensors``, the sensors and the state estimator with no noise and no
+latency, the estimator's own share of the sensing effects), the
 walk of :func:`~simreg_drake.models.mighty_dynamic.mighty_dynamic_walk_config`
 (its stride and steps unless given): whether it fell (and when), the steps
 taken, the largest landing error, the measured - desired ZMP (RMS, max), the
@@ -26,15 +28,18 @@ import warnings
 from ..config import REALISTIC_EFFECTS, WalkConfig, realistic
 from ..errors import ConfigError
 
-#: The effects measured alone: every realistic effect, and the slope downhill besides uphill.
-EFFECTS = tuple(REALISTIC_EFFECTS) + ("slope_down",)
+#: The effects measured alone: every realistic effect, the slope downhill besides uphill, and the
+#: sensors' estimator without noise or latency.
+EFFECTS = tuple(REALISTIC_EFFECTS) + ("slope_down", "sensors")
 
 
 def effect_config(base: WalkConfig, effect: str) -> WalkConfig:
-    """``base`` with one effect on at its documented level (``slope_down``: the slope at -3 deg); ``none``:
-    ``base``.  ConfigError naming the accepted names for another."""
+    """``base`` with one effect on at its documented level (``slope_down``: the slope at -3 deg; ``sensors``:
+    the sensors exact); ``none``: ``base``.  ConfigError naming the accepted names for another."""
     if effect == "none":
         return base
+    if effect == "sensors":
+        return dataclasses.replace(base, full_body=dataclasses.replace(base.full_body, sensors=True)).validate()
     if effect == "slope_down":
         up = realistic(base, ["slope"])
         return dataclasses.replace(up, full_body=dataclasses.replace(

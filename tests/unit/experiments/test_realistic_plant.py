@@ -23,11 +23,13 @@ def test_each_effect_alone_sets_only_its_fields(base):
 
 
 def test_downhill_is_the_slope_negated(base):
-    """slope_down: the documented slope, downhill; none: the model's own config."""
+    """slope_down: the documented slope, downhill; sensors: exact sensors; none: the model's own config."""
     assert effect_config(base, "slope_down").full_body.ground_slope_deg == -REALISTIC_EFFECTS["slope"][
         "ground_slope_deg"]
     assert effect_config(base, "none") == base
-    assert "slope_down" in EFFECTS
+    assert "slope_down" in EFFECTS and "sensors" in EFFECTS
+    fb = effect_config(base, "sensors").full_body
+    assert fb.sensors and fb.sensor_latency_s == 0.0 and fb.encoder_noise_rad == 0.0
 
 
 def test_unknown_effect_is_refused(base, capsys):
