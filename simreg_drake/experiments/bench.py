@@ -284,6 +284,78 @@ def plant_alone(config: WalkConfig, duration_s: float) -> float:
     return time.perf_counter() - t0
 
 
+def plant_replay(config: WalkConfig, duration_s: float) -> dict:
+    """The walk's own plant cost: the full-body walk, then its plant alone replaying the walk's inputs.
+
+    Runs the full-body walk of ``config`` for ``duration_s`` s, recording at
+    every step the plant's desired-state (the servos' targets) and actuation
+    (the feed-forward) inputs, then the same MultibodyPlant alone with those
+    inputs played back by C++ ``TrajectorySource`` s (zero-order hold) from
+    the walk's initial state: the same physics, contact sequence and SAP
+    solves as the walk, and nothing in Python.  Returns the wall times (s)
+    ``walk`` (with the recording monitor), ``replay`` and ``standing``
+    (:func:`plant_alone` for the same time), and ``replay_torso_error_m``,
+    the replayed torso position's distance from the walk's at the end (the
+    replay reproduces the walk).
+    """
+    import warnings
+
+    from pydrake.systems.analysis import Simulator
+    from pydrake.systems.framework import DiagramBuilder, EventStatus
+    from pydrake.systems.primitives import TrajectorySource
+    from pydrake.trajectories import PiecewisePolynomial
+
+    from ..models.mighty_dynamic import build_mighty_dynamic_diagram
+    from ..plants.full_body import add_mighty_dynamic_plant
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        walking = build_mighty_dynamic_diagram(config, None, with_loggers=False)
+    simulator = Simulator(walking.diagram)
+    context = simulator.get_mutable_context()
+    walking.initialize(context)
+    plant, instance = walking.plant, walking.model_instance
+    plant_context = plant.GetMyContextFromRoot(context)
+    desired_port, actuation_port = plant.get_desired_state_input_port(instance), plant.get_actuation_input_port(instance)
+    q_start = plant.GetPositions(plant_context).copy()
+    times, desired, actuation = [], [], []
+
+    def record(root):
+        # At the end of each step: the inputs the plant's next update reads.
+        times.append(root.get_time())
+        desired.append(desired_port.Eval(plant_context).copy())
+        actuation.append(actuation_port.Eval(plant_context).copy())
+        return EventStatus.Succeeded()
+
+    simulator.set_monitor(record)
+    simulator.Initialize()
+    t0 = time.perf_counter()
+    simulator.AdvanceTo(duration_s)
+    walk_wall = time.perf_counter() - t0
+    simulator.clear_monitor()
+    q_end = plant.GetPositions(plant_context).copy()
+
+    builder = DiagramBuilder()
+    replay_plant, _, replay_instance = add_mighty_dynamic_plant(builder, config.full_body, config.mighty_urdf)
+    t = np.array(times)
+    for port, values in ((replay_plant.get_desired_state_input_port(replay_instance), desired),
+                         (replay_plant.get_actuation_input_port(replay_instance), actuation)):
+        source = builder.AddSystem(TrajectorySource(PiecewisePolynomial.ZeroOrderHold(t, np.array(values).T)))
+        builder.Connect(source.get_output_port(), port)
+    replay = Simulator(builder.Build())
+    replay_context = replay_plant.GetMyMutableContextFromRoot(replay.get_mutable_context())
+    replay_plant.SetPositions(replay_context, q_start)
+    replay.Initialize()
+    # The hold's last sample is at the walk's last step: replay up to it.
+    t_end = float(t[-1])
+    t0 = time.perf_counter()
+    replay.AdvanceTo(t_end)
+    replay_wall = time.perf_counter() - t0
+    torso = slice(4, 7)  # the floating base's position in q (after its quaternion)
+    error = float(np.linalg.norm(replay_plant.GetPositions(replay_context)[torso] - q_end[torso]))
+    return {"walk": walk_wall, "replay": replay_wall, "standing": plant_alone(config, t_end),
+            "replay_torso_error_m": error}
+
+
 def time_full_body(repeats: int, stand_s: float = 3.0, walk_s: float = 1.6) -> dict:
     """The full-body mighty run: real-time factors standing and walking, each against the plant alone.
 
@@ -306,7 +378,8 @@ def time_full_body(repeats: int, stand_s: float = 3.0, walk_s: float = 1.6) -> d
     base = mighty_dynamic_walk_config()
     stand_cfg = dataclasses.replace(base, steps=0).validate()
     out = {"stand_rtf": [], "walk_rtf": [], "plant_share": [], "plant_rtf": [], "walk_steps": [],
-           "floor_rtf": [], "walk_over_plant": [], "walk_wall": [], "walk_plant_wall": []}
+           "floor_rtf": [], "walk_over_plant": [], "walk_wall": [], "walk_plant_wall": [],
+           "replay_over_standing": [], "walk_over_replay": []}
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         out["floor_blocks"] = len(python_leaf_systems(build_mighty_dynamic_diagram(base, with_loggers=False).diagram))
@@ -327,6 +400,9 @@ def time_full_body(repeats: int, stand_s: float = 3.0, walk_s: float = 1.6) -> d
         out["walk_steps"].append((walk.summary()["steps"], walk.fell))
         out["floor_rtf"].append(stand_s / (plant + framework_floor(out["floor_blocks"], stand_s,
                                                                    base.control_period_s)))
+        replay = plant_replay(base, walk_s)
+        out["replay_over_standing"].append(replay["replay"] / replay["standing"])
+        out["walk_over_replay"].append(walk.wall_time / replay["replay"])
     return out
 
 
@@ -486,6 +562,9 @@ def run_bench(repeats: int = 5, walk_duration_s: float = 10.0, scaling=(10.0, 20
         rows.append(BenchRow(f"  the plant alone {full_body[1]:g} s, wall time", body["walk_plant_wall"], "s"))
         rows.append(BenchRow("  ratio walking / plant alone (each after the other)", body["walk_over_plant"], "x",
                              target="<= 2.5"))
+        rows.append(BenchRow("  the plant alone replaying the walk's inputs / standing",
+                             body["replay_over_standing"], "x"))
+        rows.append(BenchRow("  ratio walking / the plant replaying it", body["walk_over_replay"], "x"))
         rows.append(BenchRow("  MultibodyPlant alone standing, real-time factor", body["plant_rtf"], "x"))
         rows.append(BenchRow("  plant share of the standing run's wall time", body["plant_share"], "%", 100.0))
         rows.append(BenchRow("  the rest (Python systems, IK, sensors, loggers)",
@@ -527,7 +606,9 @@ def run_bench(repeats: int = 5, walk_duration_s: float = 10.0, scaling=(10.0, 20
         st = ", ".join(f"{n} steps{' FELL' if f else ''}" for n, f in body["walk_steps"])
         print("full body: simreg_drake.experiments.bench.time_full_body; the plant alone is the same MultibodyPlant "
               "(1 ms, SAP, 8 contact spheres, PD servos) standing with fixed desired joint states "
-              f"(simreg_drake.experiments.bench.plant_alone), run after each walk for the same time; walks: {st}; "
+              f"(simreg_drake.experiments.bench.plant_alone), run after each walk for the same time; the replay "
+              f"(simreg_drake.experiments.bench.plant_replay) is the plant alone fed the walk's recorded servo "
+              f"targets and feed-forward, the walk's own physics; walks: {st}; "
               "callbacks: simreg_drake.experiments.bench.callback_costs (each system's own, thread CPU time).",
               file=out)
     if json_path is not None:

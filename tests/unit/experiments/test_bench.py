@@ -59,3 +59,4 @@ def test_run_bench_prints_every_row():
         assert r.cells()[2] in text  # its min - max
     units = {r.unit for r in rows}
     assert {"s", "x", "us", "ms", "%"} <= units
+
