@@ -414,6 +414,14 @@ class WalkConfig:
     adaptive_lambda_y: float = 1.5
     """Adaptive stepping: eq. (6)'s lateral step ratio (> 1) in place of ``lambda_y`` (3 over-corrects a
     lateral push)."""
+    liftoff_tolerance_m: float = 0.0
+    """Beyond the paper: the walk's lift-off (the desired ZMP inside the pivoting sole, section II-B) also
+    takes the desired ZMP up to this distance (m) outside that sole; the ZMP saturator then moves it into
+    the sole at the lift-off, by at most this much.  0: the paper's rule.  The full body at strides
+    beyond 0.07 m (:func:`~simreg_drake.models.mighty_dynamic.mighty_dynamic_walk_config`): 0.01, else
+    its lateral weight transfer is late, the rear foot lifts with the COM too far ahead and the walk
+    speeds up step after step.  Less than ``foot_y_m - sole_side_m`` (the standing ZMP's distance from
+    a sole), so standing never lifts a foot."""
 
     # --- sole and initial stance ---
     sole_toe_m: float = 0.055
@@ -570,6 +578,11 @@ class WalkConfig:
             raise ConfigError(
                 f"foot_y_m: must be > sole_side_m = {self.sole_side_m} m so the soles do not "
                 f"overlap, got {self.foot_y_m}")
+        v = self.liftoff_tolerance_m
+        gap = min(self.foot_y_m - self.sole_side_m, 0.05)
+        if not _finite(v) or not 0.0 <= v < gap:
+            raise ConfigError(f"liftoff_tolerance_m: must be in [0, {gap:g}) m (less than foot_y_m - sole_side_m, "
+                              f"the standing ZMP's distance from a sole), got {v}")
         if len(self.initial_com_m) != 2 or not all(_finite(v) for v in self.initial_com_m):
             raise ConfigError(f"initial_com_m: needs 2 finite values (x, y) in m, got {self.initial_com_m}")
         v = self.control_period_s

@@ -34,7 +34,10 @@ class GaitTransition(LeafSystem):
       foot lifts when the desired ZMP is inside the pivoting sole (section
       II-B, "ZMP is required to be within the pivoting sole ... in order to
       detach the kicking foot").  p_K0 and the landing radius
-      |x_S - x_K0 + s| of eq. (10) are stored.
+      |x_S - x_K0 + s| of eq. (10) are stored.  Beyond the paper, with
+      ``liftoff_tolerance_m`` > 0 the desired ZMP may still be that far
+      outside the pivoting sole (m; the saturator then moves it into the
+      sole at the lift-off, by at most that much).
     * **Touchdown** (single -> double): when the filtered swing foot has
       travelled the landing radius, theta of eq. (10) = 1, i.e. when eq. (9)
       brings it back to the ground; or, with the optional ``foot_contact``
@@ -108,7 +111,7 @@ class GaitTransition(LeafSystem):
     def __init__(self, *, sole: Sole, stride_m: float, r: float, steps: int, initial_feet,
                  first_swing_foot: str = "right", modified_reading: bool = True, settle_speed_mps: float = 0.05,
                  period_s: float = 0.001, contact_touchdown_theta: float = 1.0,
-                 adaptive: AdaptiveStepping | None = None):
+                 adaptive: AdaptiveStepping | None = None, liftoff_tolerance_m: float = 0.0):
         super().__init__()
         self._sole = tuple(sole)
         self._stride, self._r, self._steps = float(stride_m), float(r), int(steps)
@@ -117,6 +120,8 @@ class GaitTransition(LeafSystem):
         self._modified = bool(modified_reading)
         self._settle_speed = float(settle_speed_mps)
         self._contact_theta = float(contact_touchdown_theta)
+        # inside_edges' tolerance: a distance outside the polygon that still counts as inside (1e-12: none).
+        self._liftoff_tol = max(float(liftoff_tolerance_m), 1e-12)
         self._adaptive = None if adaptive is None else AdaptiveStepping(*adaptive)
         self.com_state_input = self.DeclareVectorInputPort("com_state", 4)
         self.desired_zmp_input = self.DeclareVectorInputPort("desired_zmp", 2)
@@ -216,7 +221,8 @@ class GaitTransition(LeafSystem):
         return _STAY
 
     def _walk_liftoff(self, g: GaitState, context) -> bool:
-        """The walk's lift-off rule: a step is needed and the desired ZMP is inside the pivot sole."""
+        """The walk's lift-off rule: a step is needed and the desired ZMP is inside the pivot sole (within
+        ``liftoff_tolerance_m``)."""
         if g.stage != WALKING:
             return False
         px, py = g.foot_xy(g.pivot_foot)
@@ -225,7 +231,7 @@ class GaitTransition(LeafSystem):
         # pivot sole ("locating ref p_G out of the supporting region on
         # purpose"); otherwise the pivot alone can hold the COM there.
         zx, zy = self.desired_zmp_input.Eval(context).tolist()
-        return inside_edges(sole, zx, zy) and not inside_edges(sole, g.ref_x, g.ref_y)
+        return inside_edges(sole, zx, zy, self._liftoff_tol) and not inside_edges(sole, g.ref_x, g.ref_y)
 
     def _lands(self, g: GaitState, feet, context) -> bool:
         theta = self._progress(g, feet)

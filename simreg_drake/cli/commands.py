@@ -42,8 +42,19 @@ def _check_duration(duration_s):
 
 
 def config_from_args(args, spec, base: WalkConfig | None = None) -> WalkConfig:
-    """The run's configuration: the model's preset (or ``base``), ``--config`` over it, the options over that."""
-    base = spec.preset() if base is None else base
+    """The run's configuration: the model's preset (or ``base``), ``--config`` over it, the options over that.
+
+    With ``--stride`` and a model whose gait depends on its stride (``spec.stride_preset``: the full
+    body), the preset is the one for that stride."""
+    if base is None:
+        stride = getattr(args, "stride", None)
+        if stride is not None and spec.stride_preset is not None:
+            try:
+                base = spec.stride_preset(stride)
+            except ConfigError as e:
+                raise ConfigError(f"--stride ({e})") from None
+        else:
+            base = spec.preset()
     base = _realistic_base(args, spec, base)
     cfg = load_config(args.config, defaults=base) if args.config else base
     overrides = {}

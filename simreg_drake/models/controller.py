@@ -87,7 +87,8 @@ def add_walking_controller(builder: DiagramBuilder, config: WalkConfig, com_stat
             sole=c.sole, stride_m=c.stride_m, r=c.r, steps=c.steps, initial_feet=c.initial_feet,
             first_swing_foot=c.first_swing_foot, modified_reading=c.reading == "modified",
             settle_speed_mps=c.settle_speed_mps, period_s=c.control_period_s,
-            contact_touchdown_theta=contact_touchdown_theta, adaptive=c.adaptive))
+            contact_touchdown_theta=contact_touchdown_theta, adaptive=c.adaptive,
+            liftoff_tolerance_m=c.liftoff_tolerance_m))
     s["foot_planner"] = builder.AddNamedSystem("foot_planner", FootPlanner(
         c.foot_location, land_on_circle=c.land_on_circle, adaptive=None if commanded else c.adaptive,
         stride_m=c.stride_m, lead_s=2.0 * c.filter_tau_s, sole=c.sole,

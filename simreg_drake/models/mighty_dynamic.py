@@ -86,7 +86,34 @@ FULL_BODY_LOGGED_PORTS = (
 )
 
 
-def mighty_dynamic_walk_config() -> WalkConfig:
+#: The stride (m) of :func:`mighty_dynamic_walk_config`'s default walk, and the longest stride its gait
+#: schedule covers (mighty's flat-foot limit at the 0.26 m COM height, :func:`mighty_stride_limit_m`).
+DEFAULT_STRIDE_M = 0.07
+LONGEST_SCHEDULED_STRIDE_M = 0.116
+
+
+def stride_schedule(stride_m: float) -> dict:
+    """The gait fields :func:`mighty_dynamic_walk_config` sets for ``stride_m`` (m) beyond the default stride.
+
+    Up to :data:`DEFAULT_STRIDE_M`: none (the default walk's).  Beyond it, up to
+    :data:`LONGEST_SCHEDULED_STRIDE_M`: ``liftoff_tolerance_m`` 0.01, the first x pole -2.9 (against
+    -3), and, linear in the stride from the default walk's values at 0.07 m to these at 0.116 m, the
+    goal offset ``r`` 0.9 -> 0.6 (a slower walk, the rear foot lifting with the COM nearer to it) and
+    the swing's bounds ``foot_max_accel_mps2`` 3 -> 4.5 and ``foot_max_speed_mps`` 0.6 -> 0.75 (a
+    stride-long swing within the single support).  ConfigError above the longest stride.
+    """
+    if not (isinstance(stride_m, (int, float)) and not isinstance(stride_m, bool) and math.isfinite(stride_m)
+            and 0.0 < stride_m <= LONGEST_SCHEDULED_STRIDE_M + 1e-12):
+        raise ConfigError(f"stride_m: the full body's gait schedule covers strides in (0, "
+                          f"{LONGEST_SCHEDULED_STRIDE_M}] m, got {stride_m!r}")
+    if stride_m <= DEFAULT_STRIDE_M:
+        return {}
+    u = (stride_m - DEFAULT_STRIDE_M) / (LONGEST_SCHEDULED_STRIDE_M - DEFAULT_STRIDE_M)
+    return {"liftoff_tolerance_m": 0.01, "poles_x": [-2.9, -6.0, -10.0], "r": 0.9 - 0.3 * u,
+            "foot_max_accel_mps2": 3.0 + 1.5 * u, "foot_max_speed_mps": 0.6 + 0.15 * u}
+
+
+def mighty_dynamic_walk_config(stride_m: float = DEFAULT_STRIDE_M) -> WalkConfig:
     """:func:`~simreg_drake.models.mighty_replay.mighty_walk_config` for mighty in Drake's full dynamics
     (``full_body``); 20 steps.
 
@@ -140,13 +167,16 @@ def mighty_dynamic_walk_config() -> WalkConfig:
       motor, 2.8 N m, saturated after every lift-off and the turning walk
       fell).
 
-    The paper's gait parameters (r, poles) are kept.  It stands, walks its
-    20 steps and stops, every landing within 5 mm of its footprint
-    (docs/full_body.md).
+    The paper's gait parameters (r, poles) are kept at the default stride
+    of 0.07 m.  It stands, walks its 20 steps and stops, every landing
+    within 5 mm of its footprint (docs/full_body.md).  At a longer
+    ``stride_m``, up to 0.116 m (the legs' flat-foot limit), the gait
+    fields of :func:`stride_schedule` (``walk --model mighty-dynamic
+    --stride S`` starts from this preset at S).
     """
     base = mighty_walk_config()
     return dataclasses.replace(
-        base, steps=20, stride_m=0.07, sole_toe_m=0.04, sole_heel_m=0.035, sole_side_m=0.03,
+        base, steps=20, sole_toe_m=0.04, sole_heel_m=0.035, sole_side_m=0.03,
         max_foot_lag_m=0.01, swing_height_m=0.015, swing_profile="box", foot_max_speed_mps=0.6,
         foot_max_accel_mps2=3.0, land_on_circle=False, observer_bandwidth_radps=1.5, capture_margin_m=-0.02,
         full_body=dataclasses.replace(base.full_body, feedforward=True, momentum_compensation=True,
@@ -154,7 +184,8 @@ def mighty_dynamic_walk_config() -> WalkConfig:
                                       stance_feedback=True),
         walk_anywhere=dataclasses.replace(base.walk_anywhere, min_swing_s=0.2, blend_short_steps=True,
                                           max_stride_change_m=0.0, max_yaw_rate_radps=4.0,
-                                          max_yaw_accel_radps2=40.0)).validate()
+                                          max_yaw_accel_radps2=40.0)).with_overrides(
+        stride_m=stride_m, **stride_schedule(stride_m)).validate()
 
 
 @dataclass

@@ -21,6 +21,8 @@ class ModelSpec:
     """What the library knows of a model.
 
     * ``preset()``: its default :class:`~simreg_drake.config.WalkConfig`;
+      ``stride_preset(stride_m)``, when the model has one, its preset for
+      that stride (``walk --stride`` starts from it; None: ``preset()``);
       ``validate(config)``: the model's own checks on top of the config's
       (mighty's reach), returning the config;
     * ``build(config, *, controller, schedule, horizon_s, plant_config,
@@ -62,6 +64,7 @@ class ModelSpec:
     pushed_mass_kg: Callable[[WalkConfig], float] = lambda c: c.mass_kg
     bound_sole: Callable[[WalkConfig], tuple] = lambda c: (c.sole_toe_m, c.sole_heel_m, c.sole_side_m,
                                                            c.sole_side_m)
+    stride_preset: Callable[[float], WalkConfig] | None = None
 
     def check_controller(self, controller: str) -> str:
         if controller not in self.controllers:
@@ -168,7 +171,7 @@ MODELS: dict[str, ModelSpec] = {
         "the plant (writes recording.html with contact forces)", mighty_dynamic.mighty_dynamic_walk_config,
         mighty_replay.validate_mighty_config, _build_dynamic, _run_dynamic, _simulate_dynamic,
         default_duration_s=15.0, draws=True, trial_preset=_dynamic_trial_config, trial_duration_s=6.0,
-        sweep_directions=4, bound_sole=_mighty_sole),
+        sweep_directions=4, bound_sole=_mighty_sole, stride_preset=mighty_dynamic.mighty_dynamic_walk_config),
 }
 """Every model, by ``--model`` name."""
 

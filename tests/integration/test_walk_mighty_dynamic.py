@@ -1,4 +1,5 @@
-"""mighty in Drake's full dynamics end to end: standing, the feed-forward, four steps, and the baseline."""
+"""mighty in Drake's full dynamics end to end: standing, the feed-forward, four steps, longer strides, and the
+baseline."""
 
 import dataclasses
 import warnings
@@ -82,6 +83,23 @@ def test_dynamic_walk_starts_walks_four_steps_and_stops():
     assert s["min_torso_height_fraction"] > 0.95 and s["min_body_height_m"] > 0.02
     assert s["final_com_speed"] < 0.02  # came to rest
     assert np.linalg.norm(np.array(s["final_com"]) - s["final_feet_midpoint"]) < 0.01
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("stride", [0.1, 0.116])
+def test_dynamic_walk_at_longer_strides_takes_its_steps_and_stops(stride):
+    """Full dynamics at 0.1 m and at the legs' flat-foot limit 0.116 m (the stride's gait schedule): six steps
+    landing within 1 cm of their footprints, the stop, at rest; no fall."""
+    cfg = dataclasses.replace(mighty_dynamic_walk_config(stride), steps=6).validate()
+    r = _run(cfg, 6.0)
+    s = r.summary()
+    assert not s["fell"], s["fall_reason"]
+    assert s["steps"] == 6 and s["recovery_steps"] == 0
+    landed = [e["x"] for e in r.events if e["event"] == "touchdown"]
+    assert all(0.8 * stride <= b - a <= 1.01 * stride for a, b in zip([0.0] + landed, landed))
+    assert max(r.landing_errors_m) < 0.01
+    assert s["min_torso_height_fraction"] > 0.95
+    assert s["final_com_speed"] < 0.05  # came to rest
 
 
 def test_zmp_preview_baseline_drives_the_full_body_on_the_simreg_schedule():

@@ -105,6 +105,9 @@ def test_new_fields_default_to_the_paper(default_config):
     (dict(land_on_circle=1), "land_on_circle"),
     (dict(mighty_urdf="nope.urdf"), "mighty_urdf"),
     (dict(full_body={"kp_nm_per_rad": 1.0}), "full_body"),
+    (dict(liftoff_tolerance_m=-0.001), "liftoff_tolerance_m"),
+    (dict(liftoff_tolerance_m=0.02), "liftoff_tolerance_m"),  # the soles stand 0.015 m from the midline
+    (dict(liftoff_tolerance_m=True), "liftoff_tolerance_m"),
 ])
 def test_bad_field_is_refused_naming_it(fields, field):
     """validate() raises ConfigError whose message starts with the bad field's name."""

@@ -110,6 +110,23 @@ def test_gait_transition_no_liftoff_outside_pivot_sole(des):
     assert step(GT, ctx) == before
 
 
+def test_gait_transition_liftoff_tolerance():
+    """With liftoff_tolerance_m the foot lifts with the desired ZMP that far outside the pivot sole, not farther."""
+    c = CFG.with_overrides(liftoff_tolerance_m=0.005)
+    gt = GaitTransition(sole=c.sole, stride_m=c.stride_m, r=c.r, steps=c.steps, initial_feet=c.initial_feet,
+                        liftoff_tolerance_m=c.liftoff_tolerance_m)
+    inner = FY - SIDE  # the pivot (left) sole's inner edge, y
+    assert step(gt, context(gt, des=(0.01, inner - 0.004))).phase == SINGLE
+    assert step(gt, context(gt, des=(TOE + 0.004, FY))).phase == SINGLE
+    for des in ((0.01, inner - 0.006), (TOE + 0.006, FY), (0.0, 0.0)):
+        ctx = context(gt, des=des)
+        before = state(ctx)
+        assert step(gt, ctx) == before, des
+    # Without it (the paper): 4 mm outside does not lift.
+    ctx = context(des=(0.01, inner - 0.004))
+    assert step(GT, ctx) == state(ctx)
+
+
 @pytest.mark.parametrize("stride,pivot,left,right,expected", [
     (0.3, LEFT, (0.3, FY), (0.0, -FY), 0.6),
     (0.3, RIGHT, (0.3, FY), (0.6, -FY), 0.6),

@@ -1,0 +1,54 @@
+"""simreg_drake.models.mighty_dynamic: the full body's gait for each stride, and ``walk --stride`` using it."""
+
+import argparse
+import dataclasses
+
+import pytest
+
+from simreg_drake.cli.commands import config_from_args
+from simreg_drake.errors import ConfigError
+from simreg_drake.models.mighty_dynamic import (DEFAULT_STRIDE_M, LONGEST_SCHEDULED_STRIDE_M,
+                                                mighty_dynamic_walk_config, stride_schedule)
+from simreg_drake.models.registry import model_spec
+
+
+def test_the_default_stride_keeps_the_default_walk():
+    """Up to the default 0.07 m the schedule sets nothing: the preset is the default walk's, stride aside."""
+    assert stride_schedule(DEFAULT_STRIDE_M) == {} and stride_schedule(0.05) == {}
+    assert mighty_dynamic_walk_config() == mighty_dynamic_walk_config(0.07)
+    short = mighty_dynamic_walk_config(0.05)
+    assert short == dataclasses.replace(mighty_dynamic_walk_config(), stride_m=0.05)
+
+
+def test_the_schedule_runs_linearly_to_the_longest_stride():
+    """Beyond 0.07 m: lift-off tolerance 0.01 m, x pole -2.9; r, the swing's bounds linear to 0.6, 4.5, 0.75."""
+    end = mighty_dynamic_walk_config(LONGEST_SCHEDULED_STRIDE_M)
+    assert end.liftoff_tolerance_m == 0.01 and end.poles_x[0] == -2.9
+    assert (end.r, end.foot_max_accel_mps2, end.foot_max_speed_mps) == pytest.approx((0.6, 4.5, 0.75))
+    mid = stride_schedule(0.5 * (DEFAULT_STRIDE_M + LONGEST_SCHEDULED_STRIDE_M))
+    assert (mid["r"], mid["foot_max_accel_mps2"], mid["foot_max_speed_mps"]) == pytest.approx((0.75, 3.75, 0.675))
+
+
+@pytest.mark.parametrize("stride", [0.0, -0.1, 0.12, float("nan"), True])
+def test_strides_outside_the_schedule_are_refused(stride):
+    """A stride the schedule does not cover: ConfigError naming stride_m and the range."""
+    with pytest.raises(ConfigError, match=r"^stride_m: .*0\.116"):
+        stride_schedule(stride)
+
+
+def _args(**kw):
+    fields = dict(config=None, steps=None, stride=None, reading=None, urdf=None, realistic=False)
+    fields.update(kw)
+    return argparse.Namespace(**fields)
+
+
+def test_walk_stride_starts_from_that_strides_preset():
+    """walk --model mighty-dynamic --stride 0.1: the schedule's gait; the pendulum's --stride only sets the stride."""
+    spec = model_spec("mighty-dynamic")
+    cfg = config_from_args(_args(stride=0.1), spec)
+    assert cfg == mighty_dynamic_walk_config(0.1)
+    assert config_from_args(_args(), spec) == mighty_dynamic_walk_config()
+    pend = model_spec("pendulum")
+    assert config_from_args(_args(stride=0.2), pend) == pend.preset().with_overrides(stride_m=0.2)
+    with pytest.raises(ConfigError, match="^--stride"):
+        config_from_args(_args(stride=0.2), spec)
