@@ -1,0 +1,19 @@
+"""simreg_drake.experiments.stride_range: the walking speed and the command's checks."""
+
+import math
+
+from simreg_drake.experiments.stride_range import main, walking_speed_mps
+
+
+def test_walking_speed_is_the_touchdowns_mean_advance():
+    """(last touchdown x - first) / (their times), lift-offs ignored; NaN with fewer than two touchdowns."""
+    events = [{"event": "liftoff", "t": 0.1, "x": 0.0}, {"event": "touchdown", "t": 0.5, "x": 0.1},
+              {"event": "liftoff", "t": 0.6, "x": 0.0}, {"event": "touchdown", "t": 1.5, "x": 0.3}]
+    assert walking_speed_mps(events) == 0.2
+    assert math.isnan(walking_speed_mps(events[:2]))
+
+
+def test_a_stride_outside_the_schedule_is_refused(capsys):
+    """A stride beyond the legs' flat-foot limit: exit 2 naming the range, nothing run."""
+    assert main(["--strides", "0.2"]) == 2
+    assert "0.116" in capsys.readouterr().err
