@@ -2,6 +2,8 @@
 
 import math
 
+import pytest
+
 from simreg_drake.experiments.stride_range import main, walking_speed_mps
 
 
@@ -9,7 +11,7 @@ def test_walking_speed_is_the_touchdowns_mean_advance():
     """(last touchdown x - first) / (their times), lift-offs ignored; NaN with fewer than two touchdowns."""
     events = [{"event": "liftoff", "t": 0.1, "x": 0.0}, {"event": "touchdown", "t": 0.5, "x": 0.1},
               {"event": "liftoff", "t": 0.6, "x": 0.0}, {"event": "touchdown", "t": 1.5, "x": 0.3}]
-    assert walking_speed_mps(events) == 0.2
+    assert walking_speed_mps(events) == pytest.approx(0.2)
     assert math.isnan(walking_speed_mps(events[:2]))
 
 
