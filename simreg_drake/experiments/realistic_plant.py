@@ -8,9 +8,10 @@ documented level (and besides: ``slope_down``, the slope at -3 deg;
 ``sensors``, the sensors and the state estimator with no noise and no
 latency, the estimator's own share of the sensing effects), the
 walk of :func:`~simreg_drake.models.mighty_dynamic.mighty_dynamic_walk_config`
-(its stride and steps unless given): whether it fell (and when), the steps
-taken, the largest landing error, the measured - desired ZMP (RMS, max), the
-lowest torso height as a fraction of standing and the real-time factor.
+(at ``--stride``: that stride's preset, as ``walk --stride`` runs it):
+whether it fell (and when), the steps taken, the largest landing error,
+the measured - desired ZMP (RMS, max), the lowest torso height as a
+fraction of standing and the real-time factor.
 Then standing ``--stand-s`` s with every effect on (``--realistic``): the
 COM's drift from its first position.  Each line is printed as it is measured.
 """
@@ -85,10 +86,11 @@ def main(argv=None) -> int:
     p.add_argument("--no-stand", action="store_true", help="skip the standing run")
     p.add_argument("--json", metavar="FILE", help="write every figure to FILE")
     args = p.parse_args(argv)
-    base = mighty_dynamic_walk_config()
-    over = {k: v for k, v in (("stride_m", args.stride), ("steps", args.steps)) if v is not None}
     try:
-        base = dataclasses.replace(base, **over).validate()
+        # The stride's own preset (its gait schedule), as walk --stride gives it.
+        base = mighty_dynamic_walk_config() if args.stride is None else mighty_dynamic_walk_config(args.stride)
+        if args.steps is not None:
+            base = base.with_overrides(steps=args.steps)
         configs = {e: effect_config(base, e) for e in (args.effects or EFFECTS)}
         for name, value in (("--duration", args.duration), ("--stand-s", args.stand_s)):
             if not (math.isfinite(value) and value > 0):
