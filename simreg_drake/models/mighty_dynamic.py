@@ -533,9 +533,12 @@ def simulate_mighty_dynamic(walking: FullBodyDiagram, duration_s: float, progres
                                            setup=setup, pushes=pushes)
     limits = np.array([plant.get_joint_actuator(JointActuatorIndex(i)).effort_limit()
                        for i in range(plant.num_actuators())])
+    torso_z = data["plant_state"][:, z_index]
+    # Above the ground plane under the torso, as the fall test measures it (on a slope, not above z = 0).
+    torso_height = torso_z - math.tan(walking.terrain.slope_rad) * data["plant_state"][:, z_index - 2]
     return FullBodyResult.extending(
         base, measured_zmp=data["measured_zmp"], com_position=data["com_position"],
-        torso_z=data["plant_state"][:, z_index], torque_fraction=data["net_actuation"] / limits,
+        torso_z=torso_z, torso_height_m=torso_height, torque_fraction=data["net_actuation"] / limits,
         desired_com=data["desired_com_state"][:, 0:2], ik_com_error=data["ik_residuals"][:, 0],
         ik_foot_error=data["ik_residuals"][:, 1], landing_errors_m=_landing_errors(plant, base, data),
         standing_torso_height_m=walking.standing_torso_height_m,

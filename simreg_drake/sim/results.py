@@ -288,6 +288,9 @@ class FullBodyResult(WalkResult):
     measured_zmp: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
     com_position: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
     torso_z: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    torso_height_m: np.ndarray | None = None
+    """The torso's height above the ground plane under it (n,) m: ``torso_z`` on level ground, above the
+    slope on a slope (what the fall test measures); None: ``torso_z``."""
     torque_fraction: np.ndarray = field(default_factory=lambda: np.zeros((0, 20)))
     desired_com: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
     ik_com_error: np.ndarray = field(default_factory=lambda: np.zeros(0))
@@ -305,6 +308,9 @@ class FullBodyResult(WalkResult):
     def extra_trajectory_values(self, i: int) -> list:
         return [float(self.measured_zmp[i, 0]), float(self.measured_zmp[i, 1]), float(self.com_position[i, 2]),
                 float(self.torso_z[i])]
+
+    def _torso_height(self) -> np.ndarray:
+        return self.torso_z if self.torso_height_m is None else self.torso_height_m
 
     def zmp_error_stats(self):
         """(RMS, max) of |measured - desired ZMP| (m) over the samples with a load."""
@@ -325,7 +331,7 @@ class FullBodyResult(WalkResult):
             "com_tracking_error_rms_m": float(np.sqrt(np.mean(com_err ** 2))) if len(com_err) else math.nan,
             "com_tracking_error_max_m": float(np.max(com_err)) if len(com_err) else math.nan,
             "max_torque_fraction": float(np.max(np.abs(self.torque_fraction))) if self.torque_fraction.size else 0.0,
-            "min_torso_height_fraction": float(np.min(self.torso_z) / self.standing_torso_height_m)
+            "min_torso_height_fraction": float(np.min(self._torso_height()) / self.standing_torso_height_m)
             if len(self.torso_z) else math.nan,
             "max_landing_error_m": float(max(self.landing_errors_m)) if self.landing_errors_m else 0.0,
             "min_body_height_m": self.min_body_height_m,
