@@ -121,6 +121,15 @@ def test_full_body_result_columns_and_zmp_error():
     assert all(math.isnan(v) for v in unloaded.zmp_error_stats())
 
 
+def test_full_body_torso_height_is_above_the_ground_plane():
+    """On a slope the lowest torso fraction is of its height above the plane, pelvis_z stays the world z."""
+    r = FullBodyResult(**synthetic(), measured_zmp=np.zeros((4, 2)), com_position=np.zeros((4, 3)),
+                       torso_z=np.array([0.31, 0.28, 0.25, 0.22]), torso_height_m=np.array([0.31, 0.30, 0.305, 0.3]),
+                       torque_fraction=np.zeros((4, 20)), desired_com=np.zeros((4, 2)), standing_torso_height_m=0.31)
+    assert r.summary()["min_torso_height_fraction"] == pytest.approx(0.3 / 0.31)
+    assert r.extra_trajectory_values(3)[3] == 0.22
+
+
 def _turned(left_yaw, right_yaw, **extra):
     """The synthetic result with the last gait row's soles turned to ``left_yaw`` and ``right_yaw`` (rad)."""
     base = synthetic()
