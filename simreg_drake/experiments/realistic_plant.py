@@ -24,10 +24,10 @@ import json
 import math
 import sys
 import time
-import warnings
 
 from ..config import REALISTIC_EFFECTS, WalkConfig, realistic
 from ..errors import ConfigError
+from .full_body_walks import figures_line, walk_figures
 
 #: The effects measured alone: every realistic effect, the slope downhill besides uphill, and the
 #: sensors' estimator without noise or latency.
@@ -50,26 +50,8 @@ def effect_config(base: WalkConfig, effect: str) -> WalkConfig:
     return realistic(base, [effect])
 
 
-def measure(config: WalkConfig, duration_s: float) -> dict:
-    """One full-body run of ``config``: the figures of the module docstring."""
-    from ..models.mighty_dynamic import run_mighty_dynamic_walk
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        r = run_mighty_dynamic_walk(config, duration_s, record=False)
-    s = r.summary()
-    return {"fell": s["fell"], "fall_time_s": s["fall_time_s"], "fall_reason": s["fall_reason"],
-            "steps": s["steps"], "max_landing_error_m": s["max_landing_error_m"],
-            "zmp_error_rms_m": s["zmp_error_rms_m"], "zmp_error_max_m": s["zmp_error_max_m"],
-            "min_torso_height_fraction": s["min_torso_height_fraction"], "com_drift_m": s["com_drift_m"],
-            "final_com_speed_mps": s["final_com_speed"], "real_time_factor": s["real_time_factor"]}
-
-
 def _line(name: str, m: dict) -> str:
-    fell = f"FELL at {m['fall_time_s']:.2f} s ({m['fall_reason']})" if m["fell"] else "no fall"
-    return (f"{name:>18}: {fell}, {m['steps']} steps, landings within {1e3 * m['max_landing_error_m']:.1f} mm, "
-            f"ZMP error {1e3 * m['zmp_error_rms_m']:.1f} mm RMS / {1e3 * m['zmp_error_max_m']:.0f} mm max, "
-            f"torso >= {100 * m['min_torso_height_fraction']:.1f} %, COM drift {1e3 * m['com_drift_m']:.2f} mm, "
-            f"real-time factor {m['real_time_factor']:.2f}")
+    return f"{name:>18}: {figures_line(m)}"
 
 
 def main(argv=None) -> int:
@@ -102,11 +84,11 @@ def main(argv=None) -> int:
     print(f"walk: {base.steps} steps of {base.stride_m} m, {args.duration:g} s, each effect alone", flush=True)
     t0 = time.perf_counter()
     for name, cfg in configs.items():
-        m = out["walks"][name] = measure(cfg, args.duration)
+        m = out["walks"][name] = walk_figures(cfg, args.duration)
         print(_line(name, m), flush=True)
     if not args.no_stand:
         stand = dataclasses.replace(realistic(base), steps=0).validate()
-        m = out["standing_all_effects"] = measure(stand, args.stand_s)
+        m = out["standing_all_effects"] = walk_figures(stand, args.stand_s)
         print(_line(f"standing {args.stand_s:g} s, all", m), flush=True)
     out["wall_time_s"] = time.perf_counter() - t0
     if args.json:

@@ -20,47 +20,23 @@ import json
 import math
 import sys
 import time
-import warnings
 
 from ..errors import ConfigError
+from .full_body_walks import figures_line, walk_figures
 
 #: The strides measured by default (m): the default walk's to the legs' flat-foot limit.
 STRIDES = (0.07, 0.08, 0.09, 0.1, 0.108, 0.116)
 
 
-def walking_speed_mps(events) -> float:
-    """The touchdowns' mean forward advance (m/s), first to last touchdown; NaN with fewer than two."""
-    td = [e for e in events if e["event"] == "touchdown"]
-    if len(td) < 2 or td[-1]["t"] <= td[0]["t"]:
-        return math.nan
-    return (td[-1]["x"] - td[0]["x"]) / (td[-1]["t"] - td[0]["t"])
-
-
 def measure(stride_m: float, steps: int, duration_s: float) -> dict:
-    """The walk at ``stride_m``: the figures of the module docstring."""
-    from ..models.mighty_dynamic import mighty_dynamic_walk_config, run_mighty_dynamic_walk
-    config = mighty_dynamic_walk_config(stride_m).with_overrides(steps=steps)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        r = run_mighty_dynamic_walk(config, duration_s, record=False)
-    s = r.summary()
-    return {"stride_m": stride_m, "fell": s["fell"], "fall_time_s": s["fall_time_s"], "fall_reason": s["fall_reason"],
-            "steps": s["steps"], "recovery_steps": s["recovery_steps"],
-            "at_rest": bool(not s["fell"] and s["final_com_speed"] < config.settle_speed_mps),
-            "final_com_speed_mps": s["final_com_speed"], "max_landing_error_m": s["max_landing_error_m"],
-            "walking_speed_mps": walking_speed_mps(r.events), "zmp_error_rms_m": s["zmp_error_rms_m"],
-            "zmp_error_max_m": s["zmp_error_max_m"], "max_torque_fraction": s["max_torque_fraction"],
-            "min_torso_height_fraction": s["min_torso_height_fraction"], "real_time_factor": s["real_time_factor"]}
+    """The walk at ``stride_m``: :func:`~simreg_drake.experiments.full_body_walks.walk_figures` and the stride."""
+    from ..models.mighty_dynamic import mighty_dynamic_walk_config
+    return {"stride_m": stride_m,
+            **walk_figures(mighty_dynamic_walk_config(stride_m).with_overrides(steps=steps), duration_s)}
 
 
 def _line(m: dict) -> str:
-    fell = f"FELL at {m['fall_time_s']:.2f} s ({m['fall_reason']})" if m["fell"] else "no fall"
-    rest = "at rest" if m["at_rest"] else f"not at rest ({m['final_com_speed_mps']:.3f} m/s)"
-    return (f"stride {m['stride_m']:.3f} m: {fell}, {m['steps']} steps (+{m['recovery_steps']} recovery), {rest}, "
-            f"landings within {1e3 * m['max_landing_error_m']:.1f} mm, {m['walking_speed_mps']:.3f} m/s, "
-            f"ZMP error {1e3 * m['zmp_error_rms_m']:.1f} mm RMS / {1e3 * m['zmp_error_max_m']:.0f} mm max, "
-            f"torque <= {100 * m['max_torque_fraction']:.0f} % of its limit, "
-            f"torso >= {100 * m['min_torso_height_fraction']:.1f} %, real-time factor {m['real_time_factor']:.2f}")
+    return f"stride {m['stride_m']:.3f} m: {figures_line(m)}"
 
 
 def main(argv=None) -> int:

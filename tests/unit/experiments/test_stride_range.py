@@ -1,10 +1,11 @@
-"""simreg_drake.experiments.stride_range: the walking speed and the command's checks."""
+"""simreg_drake.experiments.stride_range and full_body_walks: the walking speed, the command's checks."""
 
 import math
 
 import pytest
 
-from simreg_drake.experiments.stride_range import main, walking_speed_mps
+from simreg_drake.experiments.full_body_walks import walking_speed_mps
+from simreg_drake.experiments.stride_range import main
 
 
 def test_walking_speed_is_the_touchdowns_mean_advance():
