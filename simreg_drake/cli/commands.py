@@ -1,5 +1,6 @@
 """The commands of ``simreg-drake``: each turns parsed arguments into library calls and files."""
 
+import argparse
 import dataclasses
 import json
 import os
@@ -175,7 +176,14 @@ def cmd_walk(args) -> int:
 
 
 def cmd_config(args) -> int:
-    sys.stdout.write(dump_config(model_spec(args.model).preset()))
+    spec = model_spec(args.model)
+    if args.stride is None and not args.realistic:
+        config = spec.preset()
+    else:
+        # What walk --stride S [--realistic] starts from, without walk's other options.
+        config = config_from_args(argparse.Namespace(config=None, steps=None, stride=args.stride, reading=None,
+                                                     urdf=None, realistic=args.realistic), spec)
+    sys.stdout.write(dump_config(config))
     return 0
 
 

@@ -150,6 +150,11 @@ def build_parser() -> Parser:
                         "Ctrl-C or --duration; needs --meshcat")
     c = sub.add_parser("config", help="print a model's default configuration as YAML")
     c.add_argument("--model", choices=tuple(MODELS), default="pendulum", help="the model (default pendulum)")
+    c.add_argument("--stride", type=_float("--stride"), default=None, metavar="S",
+                   help="the preset for this stride (m): mighty-dynamic's gait schedule, as walk --stride S "
+                        "starts from (docs/full_body.md); the other models' preset with stride S")
+    c.add_argument("--realistic", action="store_true",
+                   help="mighty-dynamic: with the realistic plant's effects on, as walk --realistic")
     d = sub.add_parser("diagrams", help="regenerate the Diagram pictures (DOT + SVG)")
     d.add_argument("--out", default="diagrams", metavar="DIR", help="output folder (default diagrams)")
     b = sub.add_parser("bench", help="time the pendulum walk, the controller tick, their growth and the "

@@ -171,6 +171,21 @@ def test_config_prints_the_models_preset(model, capsys):
     assert load_config_text(text) == preset
 
 
+def test_config_stride_prints_that_strides_preset(capsys):
+    """`config --model mighty-dynamic --stride 0.1 [--realistic]` prints what walk starts from; bad input: exit 2."""
+    from simreg_drake.models.mighty_dynamic import mighty_dynamic_walk_config
+    assert main_exit_code(["config", "--model", "mighty-dynamic", "--stride", "0.1"]) == 0
+    assert load_config_text(capsys.readouterr().out) == mighty_dynamic_walk_config(0.1)
+    assert main_exit_code(["config", "--stride", "0.2"]) == 0
+    assert load_config_text(capsys.readouterr().out) == MODELS["pendulum"].preset().with_overrides(stride_m=0.2)
+    assert main_exit_code(["config", "--model", "mighty-dynamic", "--stride", "0.3"]) == 2
+    assert "--stride" in capsys.readouterr().err
+    from simreg_drake.config import realistic
+    assert main_exit_code(["config", "--model", "mighty-dynamic", "--stride", "0.1", "--realistic"]) == 0
+    assert load_config_text(capsys.readouterr().out) == realistic(mighty_dynamic_walk_config(0.1))
+    assert main_exit_code(["config", "--realistic"]) == 2  # the pendulum has no realistic plant
+
+
 def _args(*argv):
     return build_parser().parse_args(["walk", *map(str, argv)])
 
