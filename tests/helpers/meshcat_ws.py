@@ -35,6 +35,15 @@ def send_message(ws_url: str, message: dict, timeout_s: float = 10.0) -> None:
             raise ConnectionError(f"websocket upgrade refused: {status!r}")
         sock.sendall(_frame(0x2, msgpack.packb(message)))
         sock.sendall(_frame(0x8, b""))  # close
+        # Read until the server closes: Meshcat sends the scene to every new client, and a socket closed
+        # with that unread resets the connection (TCP RST), which can drop the message before Meshcat reads it.
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline:
+            try:
+                if not sock.recv(65536):
+                    break
+            except (socket.timeout, ConnectionError):
+                break
 
 
 def _frame(opcode: int, payload: bytes) -> bytes:
