@@ -642,9 +642,8 @@ REALISTIC_EFFECTS: dict[str, dict] = {
 }
 """Each effect of the realistic plant and its documented "realistic" value (``full_body`` fields).
 
-The issue's levels: ground friction 0.5; joint friction (viscous 0.05 N m s/rad, Coulomb 3 % of
-each motor's stall torque: the issue gives no figure, these are mighty's gearheads' order of
-magnitude); the motors' reflected rotor inertia (on by default); sensing with 2 ms latency, 1 mrad
+The levels: ground friction 0.5; joint friction (viscous 0.05 N m s/rad, Coulomb 3 % of each
+motor's stall torque: mighty's gearheads' order of magnitude, the model data gives no figure); the motors' reflected rotor inertia (on by default); sensing with 2 ms latency, 1 mrad
 encoder noise, 0.5 deg attitude noise, 2 % foot force noise; the plant's mass +10 % (the draws:
 +-10 %) and each link's COM moved up to 5 mm; a 3 deg slope (uphill; -3 downhill); bumps of
 +-3 mm."""
@@ -667,9 +666,9 @@ def nominal_plant(config: "WalkConfig") -> "WalkConfig":
     """``config`` with every field of :data:`REALISTIC_EFFECTS` (and the seeds) at its default: the
     undisturbed walk on flat ground whose footsteps and timing the baseline's schedule takes."""
     defaults = FullBodyConfig()
+    # The effects' fields, and the seeds and shapes that go with them.
     names = {k for fields in REALISTIC_EFFECTS.values() for k in fields}
-    names |= {"joint_coulomb_speed_radps", "sensor_seed", "model_error_seed", "ground_seed", "ground_bump_size_m",
-              "sensor_latency_s", "encoder_noise_rad", "attitude_noise_deg", "foot_force_noise_fraction", "sensors"}
+    names |= {"joint_coulomb_speed_radps", "sensor_seed", "model_error_seed", "ground_seed", "ground_bump_size_m"}
     return dataclasses.replace(config, full_body=dataclasses.replace(
         config.full_body, **{k: getattr(defaults, k) for k in names})).validate()
 

@@ -18,7 +18,7 @@ from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 from ..core.command import (WALK_COMMAND_SIZE, StepLimits, WalkCommand, advance_commanded_body, body_frame,
                             capped_lag, plan_step)
 from ..core.gait import DOUBLE, LEFT, SETTLED, SINGLE, STOPPING, WALKING, GaitState
-from ..core.heading import (Pose2, angle_difference, compose, feet_heading, relative_pose, pose_swing_progress, realigned_reference,
+from ..core.heading import (Pose2, angle_difference, compose, feet_heading, pose_swing_progress, realigned_reference,
                             rotated_sole_edges, timed_swing_progress, to_heading, to_world)
 from ..core.polygon import Sole, inside_edges
 

@@ -295,13 +295,17 @@ class IkObserver(LeafSystem):
             return self._no_yaws
         return self.foot_yaws_input.Eval(context)
 
+    def _sole_pitch(self, context):
+        if not self.sole_pitch_input.HasValue(context):
+            return self._no_pitch
+        return self.sole_pitch_input.Eval(context)
+
     def _calc_solution(self, context, value):
         left, right = self._grounded(context)
         value.set_value(ik_tick(
             self._tree_fields, self._tasks_fields, context.get_discrete_state(self._q_index).get_value(),
             self.desired_com_input.Eval(context),
-            self.foot_positions_input.Eval(context), left, right, self._foot_yaws(context),
-            self.sole_pitch_input.Eval(context) if self.sole_pitch_input.HasValue(context) else self._no_pitch))
+            self.foot_positions_input.Eval(context), left, right, self._foot_yaws(context), self._sole_pitch(context)))
 
     def warm_start(self, context) -> np.ndarray:
         """The tick's first guess: q + (q - q_prev), the last two solutions extrapolated (within the limits).
@@ -357,4 +361,3 @@ class IkObserver(LeafSystem):
                       "worst residual %.1f mm", self.get_name(), t, t - status[2], 1e3 * status[1])
             status = (0.0, 0.0, 0.0)
         discrete_state.get_mutable_vector(self._status_index).SetFromVector(status)
-

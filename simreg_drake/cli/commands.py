@@ -1,6 +1,5 @@
 """The commands of ``simreg-drake``: each turns parsed arguments into library calls and files."""
 
-import argparse
 import dataclasses
 import json
 import os
@@ -42,21 +41,28 @@ def _check_duration(duration_s):
         raise SimregError(f"--duration: must be > 0 s and at most {MAX_DURATION_S:g} s, got {duration_s:g}")
 
 
-def config_from_args(args, spec, base: WalkConfig | None = None) -> WalkConfig:
-    """The run's configuration: the model's preset (or ``base``), ``--config`` over it, the options over that.
+def model_preset(spec, stride_m: float | None = None, realistic_plant: bool = False) -> WalkConfig:
+    """What ``walk`` starts from before ``--config`` and the options: the model's preset, for ``stride_m``
+    when given and the model's gait depends on its stride (``spec.stride_preset``: the full body), with
+    the realistic plant when asked (``--realistic``)."""
+    if stride_m is not None and spec.stride_preset is not None:
+        try:
+            base = spec.stride_preset(stride_m)
+        except ConfigError as e:
+            raise ConfigError(f"--stride ({e})") from None
+    else:
+        base = spec.preset()
+    return _realistic_base(realistic_plant, spec, base)
 
-    With ``--stride`` and a model whose gait depends on its stride (``spec.stride_preset``: the full
-    body), the preset is the one for that stride."""
+
+def config_from_args(args, spec, base: WalkConfig | None = None) -> WalkConfig:
+    """The run's configuration: the model's preset (or ``base``; :func:`model_preset`), ``--config`` over
+    it, the options over that."""
+    realistic_plant = bool(getattr(args, "realistic", False))
     if base is None:
-        stride = getattr(args, "stride", None)
-        if stride is not None and spec.stride_preset is not None:
-            try:
-                base = spec.stride_preset(stride)
-            except ConfigError as e:
-                raise ConfigError(f"--stride ({e})") from None
-        else:
-            base = spec.preset()
-    base = _realistic_base(args, spec, base)
+        base = model_preset(spec, getattr(args, "stride", None), realistic_plant)
+    else:
+        base = _realistic_base(realistic_plant, spec, base)
     cfg = load_config(args.config, defaults=base) if args.config else base
     overrides = {}
     for name, field in (("steps", "steps"), ("stride", "stride_m"), ("reading", "reading"), ("urdf", "mighty_urdf")):
@@ -107,9 +113,9 @@ INTERACTIVE_DURATION_S = 600.0
 """``walk --interactive`` without ``--duration`` runs this long (s), or until Ctrl-C."""
 
 
-def _realistic_base(args, spec, base: WalkConfig) -> WalkConfig:
+def _realistic_base(realistic_plant: bool, spec, base: WalkConfig) -> WalkConfig:
     """``base`` with the realistic plant (``--realistic``; the full-body model only)."""
-    if not getattr(args, "realistic", False):
+    if not realistic_plant:
         return base
     if spec.name != "mighty-dynamic":
         raise ConfigError(f"--realistic: only with --model mighty-dynamic (the full body), not {spec.name}")
@@ -177,12 +183,9 @@ def cmd_walk(args) -> int:
 
 def cmd_config(args) -> int:
     spec = model_spec(args.model)
-    if args.stride is None and not args.realistic:
-        config = spec.preset()
-    else:
-        # What walk --stride S [--realistic] starts from, without walk's other options.
-        config = config_from_args(argparse.Namespace(config=None, steps=None, stride=args.stride, reading=None,
-                                                     urdf=None, realistic=args.realistic), spec)
+    config = model_preset(spec, args.stride, args.realistic)
+    if args.stride is not None:
+        config = spec.validate(config.with_overrides(stride_m=args.stride))
     sys.stdout.write(dump_config(config))
     return 0
 
@@ -208,7 +211,7 @@ def _sweep_setup(args):
     _check_duration(args.duration)
     if args.dask and args.jobs != 1:
         raise SimregError("--jobs: not with --dask (the cluster's workers run the trials)")
-    base = _realistic_base(args, spec, spec.trial_preset())
+    base = _realistic_base(bool(getattr(args, "realistic", False)), spec, spec.trial_preset())
     cfg = load_config(args.config, defaults=base) if args.config else base
     controllers = [spec.check_controller(c) for c in dict.fromkeys(args.controller or CONTROLLERS)]
     out = Path(args.out)

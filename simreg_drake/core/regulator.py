@@ -42,15 +42,9 @@ def realigned_zmp_rate(gains_x, gains_y, heading_rad: float, com_state, referenc
     """
     x, y, vx, vy = com_state
     c, s = math.cos(heading_rad), math.sin(heading_rad)
-
-    def u(px, py):  # along the heading
-        return c * px + s * py
-
-    def w(px, py):  # to its left
-        return -s * px + c * py
-
     rx, ry = reference_com
     zx, zy = zmp_sim
-    ru = zmp_rate(gains_x, u(rx, ry), u(x, y), u(vx, vy), u(zx, zy))
-    rw = zmp_rate(gains_y, w(rx, ry), w(x, y), w(vx, vy), w(zx, zy))
+    # Each vector's component along the heading (u) and to its left (w).
+    ru = zmp_rate(gains_x, c * rx + s * ry, c * x + s * y, c * vx + s * vy, c * zx + s * zy)
+    rw = zmp_rate(gains_y, -s * rx + c * ry, -s * x + c * y, -s * vx + c * vy, -s * zx + c * zy)
     return c * ru - s * rw, s * ru + c * rw

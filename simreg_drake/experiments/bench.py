@@ -306,6 +306,7 @@ def plant_replay(config: WalkConfig, duration_s: float) -> dict:
     from pydrake.trajectories import PiecewisePolynomial
 
     from ..models.mighty_dynamic import build_mighty_dynamic_diagram
+    from ..plants import mighty
     from ..plants.full_body import add_mighty_dynamic_plant
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
@@ -350,7 +351,8 @@ def plant_replay(config: WalkConfig, duration_s: float) -> dict:
     t0 = time.perf_counter()
     replay.AdvanceTo(t_end)
     replay_wall = time.perf_counter() - t0
-    torso = slice(4, 7)  # the floating base's position in q (after its quaternion)
+    z = mighty.torso_z_index(plant)
+    torso = slice(z - 2, z + 1)  # the floating base's position in q
     error = float(np.linalg.norm(replay_plant.GetPositions(replay_context)[torso] - q_end[torso]))
     return {"walk": walk_wall, "replay": replay_wall, "standing": plant_alone(config, t_end),
             "replay_torso_error_m": error}

@@ -18,15 +18,24 @@ from pydrake.systems.framework import LeafSystem
 from ..errors import ConfigError
 
 
+def com_on_slope(desired_com, k: float) -> list:
+    """The COM (3, m, world) lifted onto the plane of slope ``k`` = tan(a): z + k x."""
+    x, y, z = (float(v) for v in desired_com)
+    return [x, y, z + k * x]
+
+
+def feet_on_slope(foot_positions, k: float) -> list:
+    """The soles (6: left x, y, z, right x, y, z; m, world) lifted onto the plane of slope ``k`` = tan(a)."""
+    f = [float(v) for v in foot_positions]
+    f[2] += k * f[0]
+    f[5] += k * f[3]
+    return f
+
+
 def on_slope(desired_com, foot_positions, slope_rad: float):
     """(COM (3), feet (6)) lifted onto the plane z = tan(slope) x (m, world)."""
     k = math.tan(slope_rad)
-    com = [float(v) for v in desired_com]
-    feet = [float(v) for v in foot_positions]
-    com[2] += k * com[0]
-    feet[2] += k * feet[0]
-    feet[5] += k * feet[3]
-    return com, feet
+    return com_on_slope(desired_com, k), feet_on_slope(foot_positions, k)
 
 
 class SlopeTargets(LeafSystem):
@@ -53,6 +62,7 @@ class SlopeTargets(LeafSystem):
         if not (math.isfinite(slope_rad) and abs(slope_rad) < 0.5):
             raise ConfigError(f"SlopeTargets slope_rad: must be finite and below 0.5 rad, got {slope_rad}")
         self._slope = float(slope_rad)
+        self._k = math.tan(self._slope)
         self.desired_com_input = self.DeclareVectorInputPort("desired_com", 3)
         self.foot_positions_input = self.DeclareVectorInputPort("foot_positions", 6)
         self.desired_com_output = self.DeclareVectorOutputPort(
@@ -64,13 +74,7 @@ class SlopeTargets(LeafSystem):
             prerequisites_of_calc={self.nothing_ticket()})
 
     def _calc_com(self, context, output):
-        k = math.tan(self._slope)
-        c = self.desired_com_input.Eval(context)
-        output.SetFromVector([c[0], c[1], c[2] + k * c[0]])
+        output.SetFromVector(com_on_slope(self.desired_com_input.Eval(context).tolist(), self._k))
 
     def _calc_feet(self, context, output):
-        k = math.tan(self._slope)
-        f = self.foot_positions_input.Eval(context).tolist()
-        f[2] += k * f[0]
-        f[5] += k * f[3]
-        output.SetFromVector(f)
+        output.SetFromVector(feet_on_slope(self.foot_positions_input.Eval(context).tolist(), self._k))

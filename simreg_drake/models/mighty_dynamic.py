@@ -72,7 +72,7 @@ from ..sim.results import FullBodyResult, WalkResult
 from ..sim.run import simulate_walking
 from ..viz.markers import PushArrow, WalkMarkers, connect_walk_markers
 from ..viz.recording import recording, set_walk_camera, visualizer_params
-from .controller import (add_goal_marker, add_live_panel, add_panel_pushes, add_walking_controller, command_source,
+from .controller import (add_goal_marker, add_live_panel, add_walking_controller, command_source,
                          commanded_config, connect_walk_command, controller_outputs, goal_of, initialize_feet,
                          logged_ports)
 from .mighty_replay import (IK_RESIDUAL_LOGGED_PORTS, ik_observer_for, mighty_walk_config, validate_mighty_config,
@@ -204,8 +204,6 @@ class FullBodyDiagram(WalkingDiagram):
     plant_inertias: dict = field(default_factory=dict)
     """The plant's links' spatial inertias with the model errors (set in each fresh Context)."""
     terrain: Terrain = field(default_factory=Terrain)
-    ik_starts_pitched: bool = False
-    """The IK's initial state is ``initial_positions`` (soles pitched to a slope), not its flat standing pose."""
 
     def initialize(self, context) -> None:
         """Feet filters at rest, the plant standing in the IK's initial pose, servo targets on it; the
@@ -219,7 +217,7 @@ class FullBodyDiagram(WalkingDiagram):
         interp = self.system("joint_state_targets")
         select = self.system("joint_targets")
         interp.set_initial_position(interp.GetMyMutableContextFromRoot(context), select.D() @ q0)
-        if self.ik_starts_pitched:
+        if self.terrain.slope_deg != 0.0:  # the IK starts in the standing pose pitched to the slope
             ik = self.system("ik_observer")
             ik.set_positions(ik.GetMyMutableContextFromRoot(context), q0)
         if self.has_system("kinematic_latency"):
@@ -418,7 +416,7 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
                            standing_torso_height_m=float(q0[mighty.torso_z_index(plant)]), controller=controller,
                            plant_inertias=perturbed_inertias(plant, instance, fb.mass_scale, fb.link_com_shift_m,
                                                              fb.model_error_seed),
-                           terrain=terrain, ik_starts_pitched=terrain.slope_deg != 0.0)
+                           terrain=terrain)
 
 
 #: Standard deviation (m/s^2) of the linear inverted pendulum's acceleration error that the COM filter
@@ -535,7 +533,7 @@ def simulate_mighty_dynamic(walking: FullBodyDiagram, duration_s: float, progres
                        for i in range(plant.num_actuators())])
     torso_z = data["plant_state"][:, z_index]
     # Above the ground plane under the torso, as the fall test measures it (on a slope, not above z = 0).
-    torso_height = torso_z - math.tan(walking.terrain.slope_rad) * data["plant_state"][:, z_index - 2]
+    torso_height = torso_z - walking.terrain.plane_height(data["plant_state"][:, z_index - 2])
     return FullBodyResult.extending(
         base, measured_zmp=data["measured_zmp"], com_position=data["com_position"],
         torso_z=torso_z, torso_height_m=torso_height, torque_fraction=data["net_actuation"] / limits,

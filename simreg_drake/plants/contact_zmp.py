@@ -106,6 +106,11 @@ class ContactMeasurement(LeafSystem):
         self.measurement_output = self.DeclareVectorOutputPort(
             "measurement", 6, self._calc, prerequisites_of_calc={self.contact_results_input.ticket()})
 
+    @property
+    def foot_of(self) -> dict:
+        """{body index: foot (0 left, 1 right)} of the feet's bodies (:func:`foot_of_bodies`)."""
+        return self._foot_of
+
     def foot_contacts(self, results: ContactResults):
         """Each point contact on a foot: (foot (0 left, 1 right), point x, y, z (m), force on the robot x, y, z (N)),
         world frame, as plain floats; contacts on no foot are left out (:func:`foot_contacts`)."""
@@ -168,4 +173,4 @@ class ContactZmpSensor(Diagram):
 
     def contact_forces(self, results: ContactResults):
         """(points (n, 3), forces on the robot (n, 3), foot index (n,): 0 left, 1 right) of :meth:`foot_contacts`."""
-        return contact_forces(results, self.measurement._foot_of)
+        return contact_forces(results, self.measurement.foot_of)

@@ -55,8 +55,8 @@ class Terrain:
     def is_flat(self) -> bool:
         return self.slope_deg == 0.0 and self.bump_height_m == 0.0
 
-    def plane_height(self, x: float) -> float:
-        """Height (m) of the plane (no tiles) at x."""
+    def plane_height(self, x):
+        """Height (m) of the plane (no tiles) at x (m; a float or an array)."""
         return math.tan(self.slope_rad) * x
 
     def tiles(self):

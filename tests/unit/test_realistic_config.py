@@ -17,7 +17,7 @@ def test_every_effect_is_off_by_default():
     assert fb.rotor_inertia is True
 
 
-def test_realistic_sets_the_issues_levels():
+def test_realistic_sets_the_documented_levels():
     """realistic(): friction 0.5, 2 ms, 1 mrad, 0.5 deg, 2 %, +10 % mass, 5 mm, 3 deg, 3 mm; one effect alone too."""
     fb = realistic(WalkConfig()).full_body
     assert (fb.friction, fb.sensor_latency_s, fb.encoder_noise_rad, fb.attitude_noise_deg,

@@ -1,7 +1,6 @@
 """simreg_drake.blocks.commanded_gait: the commanded body (catch-up), blend_short_steps, min_swing_s, the touchdown
 on contact's yaw and the capture-point lift-off condition of CommandedGaitTransition."""
 
-import math
 
 import numpy as np
 import pytest

@@ -6,7 +6,7 @@ import math
 import pytest
 
 from simreg_drake.config import WalkConfig
-from simreg_drake.core.command import (GOAL, VELOCITY, WALK_COMMAND_SIZE, StepLimits, StepPlan, TimedCommand,
+from simreg_drake.core.command import (GOAL, VELOCITY, WALK_COMMAND_SIZE, StepLimits, TimedCommand,
                                        WalkCommand, advance_commanded_body, attach_option_values, body_frame,
                                        braking_stride, capped_lag, clamp_landing, clamp_landing_yaw, command_at,
                                        command_schedule, foot_slot, goal_facing, goal_reached, goal_strategy,
