@@ -20,13 +20,13 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import json
 import math
 import sys
 import time
 
 from ..config import REALISTIC_EFFECTS, WalkConfig, realistic
 from ..errors import ConfigError
+from ..sim.outputs import write_summary_json
 from .full_body_walks import figures_line, walk_figures
 
 #: The effects measured alone: every realistic effect, the slope downhill besides uphill, and the
@@ -92,8 +92,7 @@ def main(argv=None) -> int:
         print(_line(f"standing {args.stand_s:g} s, all", m), flush=True)
     out["wall_time_s"] = time.perf_counter() - t0
     if args.json:
-        with open(args.json, "w") as f:
-            json.dump(out, f, indent=1)
+        write_summary_json(out, args.json)
     return 0
 
 

@@ -16,12 +16,12 @@ the real-time factor.  Each line is printed as it is measured.
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
 import time
 
 from ..errors import ConfigError
+from ..sim.outputs import write_summary_json
 from .full_body_walks import figures_line, walk_figures
 
 #: The strides measured by default (m): the default walk's to the legs' flat-foot limit.
@@ -67,8 +67,7 @@ def main(argv=None) -> int:
         print(_line(m), flush=True)
     out["wall_time_s"] = time.perf_counter() - t0
     if args.json:
-        with open(args.json, "w") as f:
-            json.dump(out, f, indent=1)
+        write_summary_json(out, args.json)
     return 0
 
 
