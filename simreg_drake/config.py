@@ -373,6 +373,17 @@ class WalkConfig:
     landing circle of eq. (10), so the foot comes to rest on the circle
     (theta = 1) instead of crossing it at full speed: it lands without
     sliding (the paper's feet are points and land at any speed)."""
+    swing_to_landing_point: bool = False
+    """Beyond the paper: from lift-off on, the kicking foot's target is its
+    landing point, the forward crossing of eq. (10)'s landing circle at
+    eq. (6)'s lateral target (:func:`~simreg_drake.core.foot_location.landing_point_on_circle`),
+    so the foot goes straight there at the swing's bounds and comes to rest
+    on it (theta = 1) instead of trailing eq. (6)'s target, whose speed
+    follows the COM's, across the circle.  The swing then lasts about as
+    long every step whatever the COM's speed, and the foot lands without
+    horizontal speed.  A recovery step (adaptive stepping) still aims at
+    the capture point.  Needs the bounded swing (``foot_max_speed_mps``);
+    excludes ``land_on_circle``."""
 
     # --- goal-state transition (eq. 11) ---
     r: float = 0.9
@@ -539,6 +550,13 @@ class WalkConfig:
                               f"{self.foot_max_speed_mps} and {self.foot_max_accel_mps2}")
         if not isinstance(self.land_on_circle, bool):
             raise ConfigError(f"land_on_circle: must be true or false, got {self.land_on_circle!r}")
+        if not isinstance(self.swing_to_landing_point, bool):
+            raise ConfigError(f"swing_to_landing_point: must be true or false, got {self.swing_to_landing_point!r}")
+        if self.swing_to_landing_point and self.land_on_circle:
+            raise ConfigError("swing_to_landing_point, land_on_circle: at most one may be true")
+        if self.swing_to_landing_point and self.foot_max_speed_mps <= 0:
+            raise ConfigError("swing_to_landing_point: needs the bounded swing (foot_max_speed_mps, "
+                              "foot_max_accel_mps2 > 0); the paper's filter would jump the foot to its landing point")
         if not _finite(self.r) or not 0.0 < self.r < 1.0:
             raise ConfigError(f"r: must be in (0, 1) (eq. 11), got {self.r}")
         if not _finite(self.stride_m) or self.stride_m < 0:

@@ -2,8 +2,8 @@
 
 from pydrake.systems.framework import LeafSystem
 
-from ..core.foot_location import (FootLocationParams, iota, kicking_foot_target, self_collision_transform,
-                                  within_landing_circle)
+from ..core.foot_location import (FootLocationParams, iota, kicking_foot_target, landing_point_on_circle,
+                                  self_collision_transform, within_landing_circle)
 from ..core.gait import GAIT_STATE_SIZE, LEFT, GaitState
 from ..core.heading import angle_difference, realigned_foot_target, to_heading, to_world
 from ..core.stepping import (AdaptiveStepping, capture_point, clamp_to_step_bounds, predicted_capture_point,
@@ -19,7 +19,11 @@ class FootPlanner(LeafSystem):
     :func:`~simreg_drake.core.foot_location.kicking_foot_target` says with
     the constants ``params`` (:class:`~simreg_drake.core.foot_location.FootLocationParams`).
     Beyond the paper, ``land_on_circle`` keeps that target inside the
-    landing circle of eq. (10) (:func:`~simreg_drake.core.foot_location.within_landing_circle`).
+    landing circle of eq. (10) (:func:`~simreg_drake.core.foot_location.within_landing_circle`);
+    ``swing_to_landing`` makes it the circle's forward point at the target's y
+    (:func:`~simreg_drake.core.foot_location.landing_point_on_circle`, after
+    adaptive stepping's lateral choice; a recovery step keeps its capture
+    point).
     Beyond the paper, with ``adaptive`` (:class:`~simreg_drake.core.stepping.AdaptiveStepping`)
     and the walk's ``stride_m``: when the gait transition has grown the
     landing circle beyond eq. (10)'s, the target moves forward by as much
@@ -54,12 +58,13 @@ class FootPlanner(LeafSystem):
         - foot_yaw_targets
     """
 
-    def __init__(self, params: FootLocationParams, *, land_on_circle: bool = False,
+    def __init__(self, params: FootLocationParams, *, land_on_circle: bool = False, swing_to_landing: bool = False,
                  adaptive: AdaptiveStepping | None = None, stride_m: float = 0.0, lead_s: float = 0.04,
                  sole=(0.055, 0.04, 0.035), target_beyond: float = 0.05, iota_deadband_m2: float = 1e-6):
         super().__init__()
         self._params = FootLocationParams(*params)
         self._land_on_circle = bool(land_on_circle)
+        self._to_landing = bool(swing_to_landing)
         self._adaptive = None if adaptive is None else AdaptiveStepping(*adaptive)
         self._stride = float(stride_m)
         self._lead_s = float(lead_s)
@@ -145,10 +150,14 @@ class FootPlanner(LeafSystem):
                         # walk the foot's own y), so that a step after a recovery step restores the stance.
                         y = py + (a.stance_width_m if k == LEFT else -a.stance_width_m)
                     grown = g.radius - landing_radius(px, g.kick0_x, self._stride)
-                    if grown > 0.0:
+                    if grown > 0.0 and not self._to_landing:  # (the landing point is on the grown circle)
                         x, y = shifted_target(x, y, grown)
                         x = max(x, xi_x + a.capture_margin_m)
+                if self._to_landing and g.capture <= 0.5:
+                    x, y = landing_point_on_circle(y, g.kick0_x, g.kick0_y, g.radius)
                 if context.get_time() - g.liftoff_t < a.bounds.min_swing_s:
                     x, y = clamp_to_step_bounds(x, y, px, py, a.bounds)
+            elif self._to_landing:
+                x, y = landing_point_on_circle(y, g.kick0_x, g.kick0_y, g.radius)
             targets[2 * k:2 * k + 2] = x, y
         output.SetFromVector(targets)

@@ -76,6 +76,20 @@ def kicking_foot_target(p: FootLocationParams, cx, cy, sx, sy, dx, dy, px, py, f
     return x, y
 
 
+def landing_point_on_circle(y: float, x0: float, y0: float, radius: float) -> list:
+    """Beyond the paper (``swing_to_landing_point``): the point of eq. (10)'s landing circle ahead of p_K0 at y.
+
+    The circle is centred on p_K0 = (x0, y0) with the landing radius; y is
+    kept within the radius of y0 (a lateral target farther out lands at the
+    circle's side), x is the circle's forward (+x) crossing at that y, put a
+    hair (1e-9 relative) outside the circle so that a foot resting on it has
+    theta = 1 despite rounding.  Plain floats, m.
+    """
+    dy = min(max(y - y0, -radius), radius)
+    reach = radius * (1.0 + 1e-9)
+    return [x0 + math.sqrt(max(reach * reach - dy * dy, 0.0)), y0 + dy]
+
+
 def within_landing_circle(x: float, y: float, x0: float, y0: float, radius: float) -> list:
     """Beyond the paper (``land_on_circle``): (x, y) moved onto the landing circle of eq. (10) if outside it.
 

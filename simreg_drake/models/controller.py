@@ -90,7 +90,8 @@ def add_walking_controller(builder: DiagramBuilder, config: WalkConfig, com_stat
             contact_touchdown_theta=contact_touchdown_theta, adaptive=c.adaptive,
             liftoff_tolerance_m=c.liftoff_tolerance_m))
     s["foot_planner"] = builder.AddNamedSystem("foot_planner", FootPlanner(
-        c.foot_location, land_on_circle=c.land_on_circle, adaptive=None if commanded else c.adaptive,
+        c.foot_location, land_on_circle=c.land_on_circle, swing_to_landing=c.swing_to_landing_point,
+        adaptive=None if commanded else c.adaptive,
         stride_m=c.stride_m, lead_s=2.0 * c.filter_tau_s, sole=c.sole,
         target_beyond=c.walk_anywhere.target_beyond, iota_deadband_m2=c.walk_anywhere.iota_deadband_m2))
     # The planner's output is sampled like every other controller signal, so

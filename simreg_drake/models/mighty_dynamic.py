@@ -97,10 +97,10 @@ def stride_schedule(stride_m: float) -> dict:
 
     Up to :data:`DEFAULT_STRIDE_M`: none (the default walk's).  Beyond it, up to
     :data:`LONGEST_SCHEDULED_STRIDE_M`: ``liftoff_tolerance_m`` 0.01, the first x pole -2.9 (against
-    -3), and, linear in the stride from the default walk's values at 0.07 m to these at 0.116 m, the
-    goal offset ``r`` 0.9 -> 0.6 (a slower walk, the rear foot lifting with the COM nearer to it) and
-    the swing's bounds ``foot_max_accel_mps2`` 3 -> 4.5 and ``foot_max_speed_mps`` 0.6 -> 0.75 (a
-    stride-long swing within the single support).  ConfigError above the longest stride.
+    -3), ``swing_to_landing_point`` (the foot goes straight for its landing point at the swing's
+    bounds, 0.6 m/s and 3 m/s^2, and lands at rest), and the goal offset ``r``, linear in the stride
+    from the default walk's 0.9 at 0.07 m to 0.6 at 0.116 m (a slower walk, the rear foot lifting
+    with the COM nearer to it).  ConfigError above the longest stride.
     """
     if not (isinstance(stride_m, (int, float)) and not isinstance(stride_m, bool) and math.isfinite(stride_m)
             and 0.0 < stride_m <= LONGEST_SCHEDULED_STRIDE_M + 1e-12):
@@ -110,7 +110,7 @@ def stride_schedule(stride_m: float) -> dict:
         return {}
     u = (stride_m - DEFAULT_STRIDE_M) / (LONGEST_SCHEDULED_STRIDE_M - DEFAULT_STRIDE_M)
     return {"liftoff_tolerance_m": 0.01, "poles_x": [-2.9, -6.0, -10.0], "r": 0.9 - 0.3 * u,
-            "foot_max_accel_mps2": 3.0 + 1.5 * u, "foot_max_speed_mps": 0.6 + 0.15 * u}
+            "swing_to_landing_point": True}
 
 
 def mighty_dynamic_walk_config(stride_m: float = DEFAULT_STRIDE_M) -> WalkConfig:

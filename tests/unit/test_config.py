@@ -103,6 +103,10 @@ def test_new_fields_default_to_the_paper(default_config):
     (dict(foot_max_speed_mps=1.0), "foot_max_speed_mps"),
     (dict(foot_max_speed_mps=-1.0, foot_max_accel_mps2=1.0), "foot_max_speed_mps"),
     (dict(land_on_circle=1), "land_on_circle"),
+    (dict(swing_to_landing_point=1), "swing_to_landing_point"),
+    (dict(swing_to_landing_point=True), "swing_to_landing_point"),  # without the bounded swing
+    (dict(swing_to_landing_point=True, land_on_circle=True, foot_max_speed_mps=0.6, foot_max_accel_mps2=3.0),
+     "swing_to_landing_point, land_on_circle"),
     (dict(mighty_urdf="nope.urdf"), "mighty_urdf"),
     (dict(full_body={"kp_nm_per_rad": 1.0}), "full_body"),
     (dict(liftoff_tolerance_m=-0.001), "liftoff_tolerance_m"),

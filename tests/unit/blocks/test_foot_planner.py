@@ -164,6 +164,28 @@ def test_planner_land_on_circle_keeps_the_target_on_the_landing_circle():
     assert clamped[2] == pytest.approx(0.3, rel=1e-8)
 
 
+def test_planner_swing_to_landing_point_targets_the_circles_forward_point():
+    """Beyond the paper (swing_to_landing_point): the target is the landing circle's forward point at eq. (6)'s y,
+    wherever eq. (6)'s x is (ahead of the circle, or still behind the foot)."""
+    to_landing = FootPlanner(CFG.foot_location, swing_to_landing=True)
+    for zs in ((0.4, 0.0), (0.0, 0.0)):
+        args = dict(com=(0.1, 0.0, 0.3, 0.0), zs=zs, zd=(0.055, 0.0), feet=[0.0, FY, 0.05, -FY])
+        free = plan(single_right_swing(), **args)
+        out = plan(single_right_swing(), planner=to_landing, **args)
+        dy = free[3] + FY
+        assert out[3] == free[3] and out[2] == pytest.approx(math.sqrt(0.3 ** 2 - dy ** 2), rel=1e-8)
+        assert out[0:2].tolist() == free[0:2].tolist()  # the pivot stands
+    # Adaptive stepping: at the walk's stance width, on the grown circle (not shifted beyond it).
+    c = ADAPTIVE_CFG
+    adaptive = FootPlanner(c.foot_location, swing_to_landing=True, adaptive=c.adaptive, stride_m=c.stride_m,
+                           lead_s=2.0 * c.filter_tau_s)
+    g = single_right_swing(radius=0.45)._replace(liftoff_t=-1.0)
+    out = plan(g, planner=adaptive, com=(0.1, 0.0, 0.3, 0.0), zs=(0.4, 0.0), zd=(0.055, 0.0),
+               feet=[0.0, FY, 0.05, -FY])
+    assert out[3] == pytest.approx(-c.adaptive.stance_width_m + FY) and math.hypot(out[2], out[3] + FY) == \
+        pytest.approx(0.45, rel=1e-8)
+
+
 def test_planner_short_simulation_targets_follow_the_simulated_zmp():
     """Simulated 50 ms with a ramping simulated ZMP, the swing foot's x target is eq. (6) each tick."""
     out = simulate_open_loop(FootPlanner(CFG.foot_location), {

@@ -9,7 +9,8 @@ from hypothesis import strategies as st
 
 from simreg_drake.config import WalkConfig
 from simreg_drake.core.foot_location import (FootLocationParams, iota, kicking_foot_target,
-                                             self_collision_transform, step_target, within_landing_circle)
+                                             self_collision_transform, step_target, within_landing_circle,
+                                             landing_point_on_circle)
 
 FAST = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 CFG = WalkConfig().validate()
@@ -151,6 +152,16 @@ def test_within_landing_circle():
     assert math.hypot(x, y) >= 0.2 and x == pytest.approx(0.2) and y == 0.0
     assert within_landing_circle(0.1, 0.05, 0.0, 0.0, 0.2) == [0.1, 0.05]
     assert within_landing_circle(0.5, 0.5, 0.5, 0.5, 0.0) == [0.5, 0.5]
+
+
+def test_landing_point_on_circle():
+    """The circle's forward point at the target's y (theta = 1 there); a y beyond the radius lands at its side."""
+    from simreg_drake.core.swing import swing_progress
+    assert landing_point_on_circle(-0.04, 0.1, -0.04, 0.2) == pytest.approx([0.3, -0.04])
+    x, y = landing_point_on_circle(0.08, 0.1, -0.04, 0.2)  # 0.12 across: 0.16 ahead
+    assert (x, y) == pytest.approx((0.26, 0.08)) and swing_progress((x, y), (0.1, -0.04), 0.2) == 1.0
+    assert landing_point_on_circle(1.0, 0.0, 0.0, 0.2) == pytest.approx([0.0, 0.2], abs=1e-5)
+    assert landing_point_on_circle(-1.0, 0.0, 0.0, 0.2)[1] == pytest.approx(-0.2)
 
 
 @FAST

@@ -21,12 +21,15 @@ def test_the_default_stride_keeps_the_default_walk():
 
 
 def test_the_schedule_runs_linearly_to_the_longest_stride():
-    """Beyond 0.07 m: lift-off tolerance 0.01 m, x pole -2.9; r, the swing's bounds linear to 0.6, 4.5, 0.75."""
+    """Beyond 0.07 m: lift-off tolerance 0.01 m, x pole -2.9, the swing to the landing point at the default
+    walk's bounds; r linear to 0.6."""
+    base = mighty_dynamic_walk_config()
     end = mighty_dynamic_walk_config(LONGEST_SCHEDULED_STRIDE_M)
-    assert end.liftoff_tolerance_m == 0.01 and end.poles_x[0] == -2.9
-    assert (end.r, end.foot_max_accel_mps2, end.foot_max_speed_mps) == pytest.approx((0.6, 4.5, 0.75))
+    assert end.liftoff_tolerance_m == 0.01 and end.poles_x[0] == -2.9 and end.swing_to_landing_point
+    assert (end.foot_max_speed_mps, end.foot_max_accel_mps2) == (base.foot_max_speed_mps, base.foot_max_accel_mps2)
+    assert end.r == pytest.approx(0.6) and not base.swing_to_landing_point
     mid = stride_schedule(0.5 * (DEFAULT_STRIDE_M + LONGEST_SCHEDULED_STRIDE_M))
-    assert (mid["r"], mid["foot_max_accel_mps2"], mid["foot_max_speed_mps"]) == pytest.approx((0.75, 3.75, 0.675))
+    assert mid["r"] == pytest.approx(0.75)
 
 
 @pytest.mark.parametrize("stride", [0.0, -0.1, 0.12, float("nan"), True])
