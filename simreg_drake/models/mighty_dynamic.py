@@ -136,7 +136,8 @@ def mighty_dynamic_walk_config(stride_m: float = DEFAULT_STRIDE_M) -> WalkConfig
       circle of eq. (10) as the paper's foot does: brought to rest on it
       (``land_on_circle``) the foot lands later every step and the pendulum
       walk itself speeds up until it falls at its seventh step, where this
-      one walks 20 steps and stops;
+      one walks 20 steps and stops (beyond the default stride the schedule's
+      ``swing_to_landing_point`` takes the foot straight to its landing point);
     * the servos get inverse-dynamics feed-forward (which keeps the soles'
       centres of pressure within what mighty's feet and ankle motors can
       take) and the IP observer compensates the swinging leg's angular
