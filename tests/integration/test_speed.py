@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import Integrator, LogVectorOutput
+from pydrake.systems.primitives import Integrator
 
 from simreg_drake.config import WalkConfig
 from simreg_drake.core.gait import GAIT_STATE_SIZE
