@@ -385,6 +385,24 @@ class WalkConfig:
     the capture point.  Needs the bounded swing (``foot_max_speed_mps``);
     excludes ``land_on_circle``."""
 
+    # --- toe-off (beyond the paper; extensions/toe_off.py) ---
+    toe_off_max_deg: float = 0.0
+    """Beyond the paper: in double support the rear sole's heel lifts about
+    its toe edge by up to this (deg), as the desired COM gets ahead of it
+    (:class:`~simreg_drake.extensions.toe_off.ToeOff`); its support is then
+    the toe edge only.  0: off (flat feet, the paper)."""
+    toe_off_start_m: float = 0.07
+    """The heel starts to lift when the desired COM is this far (m) ahead of the rear footprint."""
+    toe_off_full_m: float = 0.13
+    """... and is lifted by ``toe_off_max_deg`` from this distance (m) on."""
+    toe_off_edge_m: float = 0.0544
+    """The toe edge (the heel lift's pivot) this far ahead of the foot point (m): mighty's toe
+    (0.0564 m) less the 2 mm contact spheres' radius."""
+    toe_off_rate_dps: float = 150.0
+    """The heel lifts and comes down at most this fast (deg/s)."""
+    toe_off_unpitch_theta: float = 0.3
+    """After lift-off the swinging sole loses its pitch over this first part of its swing progress."""
+
     # --- goal-state transition (eq. 11) ---
     r: float = 0.9
     stride_m: float = 0.3
@@ -548,6 +566,18 @@ class WalkConfig:
         if (self.foot_max_speed_mps > 0) != (self.foot_max_accel_mps2 > 0):
             raise ConfigError("foot_max_speed_mps, foot_max_accel_mps2: set both (> 0) or neither (0), got "
                               f"{self.foot_max_speed_mps} and {self.foot_max_accel_mps2}")
+        v = self.toe_off_max_deg
+        if not _finite(v) or not 0.0 <= v <= 45.0:
+            raise ConfigError(f"toe_off_max_deg: must be in [0, 45] deg (0: off), got {v}")
+        if not (_finite(self.toe_off_start_m) and _finite(self.toe_off_full_m)
+                and 0.0 <= self.toe_off_start_m < self.toe_off_full_m):
+            raise ConfigError(f"toe_off_start_m, toe_off_full_m: need 0 <= start < full (m), got "
+                              f"{self.toe_off_start_m} and {self.toe_off_full_m}")
+        for name in ("toe_off_edge_m", "toe_off_rate_dps"):
+            _positive(self, name)
+        v = self.toe_off_unpitch_theta
+        if not _finite(v) or not 0.0 < v <= 1.0:
+            raise ConfigError(f"toe_off_unpitch_theta: must be in (0, 1], got {v}")
         if not isinstance(self.land_on_circle, bool):
             raise ConfigError(f"land_on_circle: must be true or false, got {self.land_on_circle!r}")
         if not isinstance(self.swing_to_landing_point, bool):

@@ -186,32 +186,44 @@ class Support(NamedTuple):
 SUPPORT_SIZE = len(Support._fields)
 
 
-def support_region(support, toe: float, heel: float, side: float) -> np.ndarray:
-    """Convex hull (CCW, (n, 2), m) of the soles on the ground of a ``support`` vector (:class:`Support`)."""
+def support_region(support, toe: float, heel: float, side: float, toe_off=(0.0, 0.0),
+                   toe_edge: float = 0.0) -> np.ndarray:
+    """Convex hull (CCW, (n, 2), m) of the soles on the ground of a ``support`` vector (:class:`Support`).
+
+    Beyond the paper: a grounded foot flagged in ``toe_off`` (left, right; its
+    heel lifted) supports only along its toe edge, the segment ``toe_edge``
+    ahead of its foot point, ``side`` to each side.
+    """
     s = Support(*support)
     if s.left_yaw != 0.0 or s.right_yaw != 0.0:  # turned soles (walk-anywhere); at yaw 0 the paper's code
         return posed_support_region(s.foot_pose(LEFT), s.foot_pose(RIGHT), s.left_down > 0.5, s.right_down > 0.5,
                                     (toe, heel, side))
     corners = []
-    if s.left_down > 0.5:
-        corners.append(sole_polygon((s.left_x, s.left_y), toe, heel, side))
-    if s.right_down > 0.5:
-        corners.append(sole_polygon((s.right_x, s.right_y), toe, heel, side))
+    for k, down in enumerate((s.left_down, s.right_down)):
+        if down <= 0.5:
+            continue
+        x, y = s.foot_xy(k)
+        if toe_off[k] > 0.5:
+            corners.append(np.array([[x + toe_edge, y - side], [x + toe_edge, y + side]]))
+        else:
+            corners.append(sole_polygon((x, y), toe, heel, side))
     if not corners:
         raise ValueError("support: no sole on the ground")
     return convex_hull(np.vstack(corners))
 
 
 @functools.lru_cache(maxsize=256)
-def _support_region_edges(support: tuple, toe: float, heel: float, side: float) -> tuple:
-    return polygon_edges(support_region(support, toe, heel, side))
+def _support_region_edges(support: tuple, toe: float, heel: float, side: float, toe_off: tuple,
+                          toe_edge: float) -> tuple:
+    return polygon_edges(support_region(support, toe, heel, side, toe_off, toe_edge))
 
 
-def support_region_edges(support, toe: float, heel: float, side: float) -> tuple:
+def support_region_edges(support, toe: float, heel: float, side: float, toe_off=(0.0, 0.0),
+                         toe_edge: float = 0.0) -> tuple:
     """:func:`~simreg_drake.core.polygon.polygon_edges` of :func:`support_region`, memoised by value.
 
     A walk has a few dozen supports, each read at every tick of its phase;
     the memo of this pure function (bounded) rebuilds each hull once.
-    ``support`` a sequence of floats (a port's ``tolist()``).
+    ``support`` and ``toe_off`` sequences of floats (a port's ``tolist()``).
     """
-    return _support_region_edges(tuple(support), toe, heel, side)
+    return _support_region_edges(tuple(support), toe, heel, side, tuple(toe_off), toe_edge)

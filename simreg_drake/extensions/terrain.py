@@ -41,9 +41,10 @@ def on_slope(desired_com, foot_positions, slope_rad: float):
 class SlopeTargets(LeafSystem):
     """The IK's COM, sole positions and sole pitches for a ground sloped by ``slope_rad`` along +x (module docstring).
 
-    Pure function of its inputs (:func:`on_slope`); ``sole_pitch`` is the
-    constant (-slope, -slope) (rad about the world y axis, the IK's sign:
-    positive toe down).
+    Pure function of its inputs (:func:`on_slope`); ``sole_pitch`` is
+    (-slope, -slope) (rad about the world y axis, the IK's sign: positive
+    toe down) plus the optional ``sole_pitch`` input (the soles' pitch
+    relative to the ground, e.g. a toe-off's).
 
     .. pydrake_system::
 
@@ -51,6 +52,7 @@ class SlopeTargets(LeafSystem):
         input_ports:
         - desired_com
         - foot_positions
+        - sole_pitch (optional)
         output_ports:
         - desired_com
         - foot_positions
@@ -65,13 +67,17 @@ class SlopeTargets(LeafSystem):
         self._k = math.tan(self._slope)
         self.desired_com_input = self.DeclareVectorInputPort("desired_com", 3)
         self.foot_positions_input = self.DeclareVectorInputPort("foot_positions", 6)
+        self.sole_pitch_input = self.DeclareVectorInputPort("sole_pitch", 2)
         self.desired_com_output = self.DeclareVectorOutputPort(
             "desired_com", 3, self._calc_com, prerequisites_of_calc={self.desired_com_input.ticket()})
         self.foot_positions_output = self.DeclareVectorOutputPort(
             "foot_positions", 6, self._calc_feet, prerequisites_of_calc={self.foot_positions_input.ticket()})
         self.sole_pitch_output = self.DeclareVectorOutputPort(
-            "sole_pitch", 2, lambda c, o: o.SetFromVector([-self._slope, -self._slope]),
-            prerequisites_of_calc={self.nothing_ticket()})
+            "sole_pitch", 2, self._calc_pitch, prerequisites_of_calc={self.sole_pitch_input.ticket()})
+
+    def _calc_pitch(self, context, output):
+        extra = self.sole_pitch_input.Eval(context) if self.sole_pitch_input.HasValue(context) else (0.0, 0.0)
+        output.SetFromVector([extra[0] - self._slope, extra[1] - self._slope])
 
     def _calc_com(self, context, output):
         output.SetFromVector(com_on_slope(self.desired_com_input.Eval(context).tolist(), self._k))

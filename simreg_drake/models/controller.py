@@ -1,5 +1,7 @@
 """The controller of the paper's Fig. 8: its blocks added to a Diagram and wired to a plant's ports."""
 
+import math
+
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import PassThrough, ZeroOrderHold
 
@@ -14,6 +16,7 @@ from ..blocks.zmp_saturator import ZmpSaturator
 from ..config import WalkConfig
 from ..core.command import WALK_COMMAND_SIZE
 from ..extensions.bounded_swing import BoundedFootTrajectory
+from ..extensions.toe_off import ToeOff
 
 #: Ports logged every control tick by the model factories, as (log name, system name, output port
 #: name; None for the system's only port).  The ``plant`` entry is the model's measured COM state.
@@ -66,6 +69,9 @@ def add_walking_controller(builder: DiagramBuilder, config: WalkConfig, com_stat
     ``foot_max_speed_mps`` a bounded trajectory of the toe's speed and acceleration), and
     a ``PassThrough`` named ``walk_command`` (8) feeds the command: connect
     a source to its input or export it.
+    Beyond the paper, with ``toe_off_max_deg`` > 0, ``toe_off``
+    (:class:`~simreg_drake.extensions.toe_off.ToeOff`: the rear heel lifted
+    in double support, its toe edge the support the saturator sees).
     """
     c = config
     s = {}
@@ -73,7 +79,7 @@ def add_walking_controller(builder: DiagramBuilder, config: WalkConfig, com_stat
     s["simulated_regulator"] = builder.AddNamedSystem("simulated_regulator", SimulatedRegulator(
         omega2=c.omega2, poles_x=c.poles_x, poles_y=c.poles_y, period_s=c.control_period_s,
         initial_zmp_m=c.initial_com_m))
-    s["zmp_saturator"] = builder.AddNamedSystem("zmp_saturator", ZmpSaturator(c.sole))
+    s["zmp_saturator"] = builder.AddNamedSystem("zmp_saturator", ZmpSaturator(c.sole, c.toe_off_edge_m))
     if commanded:
         s["gait_transition"] = builder.AddNamedSystem("gait_transition", CommandedGaitTransition(
             sole=c.sole, r=c.r, limits=c.step_limits(), initial_feet=c.initial_feet, initial_com_m=c.initial_com_m,
@@ -157,6 +163,19 @@ def add_walking_controller(builder: DiagramBuilder, config: WalkConfig, com_stat
         yaws = s["foot_yaw_filter"].filtered_foot_positions_output
         builder.Connect(yaws, gait.filtered_foot_yaws_input)
         builder.Connect(yaws, swing.filtered_foot_yaws_input)
+    if c.toe_off_max_deg > 0.0:  # beyond the paper (config toe_off_max_deg)
+        if commanded:
+            raise ConfigError("toe_off_max_deg: the toe-off lifts the rear heel of a walk along +x; set it to 0 "
+                              "for walk-anywhere")
+        toe = s["toe_off"] = builder.AddNamedSystem("toe_off", ToeOff(
+            edge_m=c.toe_off_edge_m, start_m=c.toe_off_start_m, full_m=c.toe_off_full_m,
+            max_rad=math.radians(c.toe_off_max_deg), rate_radps=math.radians(c.toe_off_rate_dps),
+            unpitch_theta=c.toe_off_unpitch_theta, period_s=c.control_period_s))
+        builder.Connect(gait.gait_state_output, toe.gait_state_input)
+        builder.Connect(obs.desired_com_output, toe.desired_com_input)
+        builder.Connect(sat.desired_zmp_output, toe.desired_zmp_input)
+        builder.Connect(swing.foot_positions_output, toe.foot_positions_input)
+        builder.Connect(toe.toe_off_output, sat.toe_off_input)
     return s
 
 
@@ -256,7 +275,8 @@ def commanded_config(config: WalkConfig, walk_command, interactive: bool = False
 
 def controller_outputs(systems: dict) -> dict:
     """Either controller's output ports by role: ``desired_com`` (3, m, for the IK), ``foot_positions``
-    (6, m), ``support`` (6), ``gait_state``, ``desired_zmp`` (2, m).
+    (6, m), ``support`` (6), ``gait_state``, ``desired_zmp`` (2, m), ``sole_pitch`` (2, rad, the IK's; None
+    when the soles stay flat).
 
     ``systems`` as returned by :func:`add_walking_controller` or
     :func:`~simreg_drake.baseline.controller.add_zmp_preview_controller`.
@@ -265,8 +285,10 @@ def controller_outputs(systems: dict) -> dict:
         gait = feet = systems["scheduled_gait"]
     else:
         gait, feet = systems["gait_transition"], systems["swing_foot"]
+    toe = systems.get("toe_off")
     return {"desired_com": systems["ip_observer"].desired_com_output,
-            "foot_positions": feet.foot_positions_output,
+            "foot_positions": (toe or feet).foot_positions_output,
+            "sole_pitch": toe.sole_pitch_output if toe is not None else None,
             "support": gait.support_output,
             "gait_state": gait.gait_state_output,
             "desired_zmp": systems["zmp_saturator"].desired_zmp_output}

@@ -86,10 +86,14 @@ FULL_BODY_LOGGED_PORTS = (
 )
 
 
-#: The stride (m) of :func:`mighty_dynamic_walk_config`'s default walk, and the longest stride its gait
-#: schedule covers (mighty's flat-foot limit at the 0.26 m COM height, :func:`mighty_stride_limit_m`).
+#: The stride (m) of :func:`mighty_dynamic_walk_config`'s default walk; mighty's flat-foot limit at the
+#: 0.26 m COM height (:func:`mighty_stride_limit_m`), the longest stride walked with flat feet; and the
+#: longest stride the gait schedule covers (with a toe-off).
 DEFAULT_STRIDE_M = 0.07
-LONGEST_SCHEDULED_STRIDE_M = 0.116
+FLAT_FOOT_STRIDE_M = 0.116
+LONGEST_SCHEDULED_STRIDE_M = 0.14
+#: The schedule's toe-off (deg) past the flat-foot limit: mighty then reaches 0.154 m (0.136 m at 10 deg).
+SCHEDULED_TOE_OFF_DEG = 20.0
 
 
 def stride_schedule(stride_m: float) -> dict:
@@ -99,8 +103,11 @@ def stride_schedule(stride_m: float) -> dict:
     :data:`LONGEST_SCHEDULED_STRIDE_M`: ``liftoff_tolerance_m`` 0.01, the first x pole -2.9 (against
     -3), ``swing_to_landing_point`` (the foot goes straight for its landing point at the swing's
     bounds, 0.6 m/s and 3 m/s^2, and lands at rest), and the goal offset ``r``, linear in the stride
-    from the default walk's 0.9 at 0.07 m to 0.6 at 0.116 m (a slower walk, the rear foot lifting
-    with the COM nearer to it).  ConfigError above the longest stride.
+    from the default walk's 0.9 at 0.07 m to 0.6 at the flat-foot limit :data:`FLAT_FOOT_STRIDE_M`
+    (a slower walk, the rear foot lifting with the COM nearer to it).  Past the flat-foot limit a
+    toe-off of :data:`SCHEDULED_TOE_OFF_DEG` (``toe_off_max_deg``: the rear heel lifts about the toe
+    edge in double support, from the desired COM 0.045 m ahead of the rear footprint, fully from
+    0.09 m) and ``r`` on, linear to 0.45 at 0.14 m.  ConfigError above the longest stride.
     """
     if not (isinstance(stride_m, (int, float)) and not isinstance(stride_m, bool) and math.isfinite(stride_m)
             and 0.0 < stride_m <= LONGEST_SCHEDULED_STRIDE_M + 1e-12):
@@ -108,9 +115,13 @@ def stride_schedule(stride_m: float) -> dict:
                           f"{LONGEST_SCHEDULED_STRIDE_M}] m, got {stride_m!r}")
     if stride_m <= DEFAULT_STRIDE_M:
         return {}
-    u = (stride_m - DEFAULT_STRIDE_M) / (LONGEST_SCHEDULED_STRIDE_M - DEFAULT_STRIDE_M)
-    return {"liftoff_tolerance_m": 0.01, "poles_x": [-2.9, -6.0, -10.0], "r": 0.9 - 0.3 * u,
-            "swing_to_landing_point": True}
+    fields = {"liftoff_tolerance_m": 0.01, "poles_x": [-2.9, -6.0, -10.0], "swing_to_landing_point": True}
+    if stride_m <= FLAT_FOOT_STRIDE_M + 1e-12:
+        u = (stride_m - DEFAULT_STRIDE_M) / (FLAT_FOOT_STRIDE_M - DEFAULT_STRIDE_M)
+        return {**fields, "r": 0.9 - 0.3 * u}
+    u = (stride_m - FLAT_FOOT_STRIDE_M) / (LONGEST_SCHEDULED_STRIDE_M - FLAT_FOOT_STRIDE_M)
+    return {**fields, "r": 0.6 - 0.15 * u, "toe_off_max_deg": SCHEDULED_TOE_OFF_DEG, "toe_off_start_m": 0.045,
+            "toe_off_full_m": 0.09}
 
 
 def mighty_dynamic_walk_config(stride_m: float = DEFAULT_STRIDE_M) -> WalkConfig:
@@ -171,9 +182,9 @@ def mighty_dynamic_walk_config(stride_m: float = DEFAULT_STRIDE_M) -> WalkConfig
     The paper's gait parameters (r, poles) are kept at the default stride
     of 0.07 m.  It stands, walks its 20 steps and stops, every landing
     within 5 mm of its footprint (docs/full_body.md).  At a longer
-    ``stride_m``, up to 0.116 m (the legs' flat-foot limit), the gait
-    fields of :func:`stride_schedule` (``walk --model mighty-dynamic
-    --stride S`` starts from this preset at S).
+    ``stride_m``, up to 0.14 m (past the legs' flat-foot limit of 0.116 m
+    with a toe-off), the gait fields of :func:`stride_schedule` (``walk
+    --model mighty-dynamic --stride S`` starts from this preset at S).
     """
     base = mighty_walk_config()
     return dataclasses.replace(
@@ -331,8 +342,12 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
         slope = systems["slope_targets"] = builder.AddNamedSystem("slope_targets", SlopeTargets(terrain.slope_rad))
         builder.Connect(com_port, slope.desired_com_input)
         builder.Connect(feet_port, slope.foot_positions_input)
+        if roles["sole_pitch"] is not None:
+            builder.Connect(roles["sole_pitch"], slope.sole_pitch_input)
         builder.Connect(slope.sole_pitch_output, ik.sole_pitch_input)
         com_port, feet_port = slope.desired_com_output, slope.foot_positions_output
+    elif roles["sole_pitch"] is not None:  # beyond the paper: the toe-off's pitched rear sole
+        builder.Connect(roles["sole_pitch"], ik.sole_pitch_input)
     builder.Connect(com_port, ik.desired_com_input)
     # Beyond the paper, between the controller's feet and the IK: the stance correction, then the
     # force difference (each only if configured).

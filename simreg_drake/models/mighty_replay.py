@@ -10,6 +10,7 @@ Drake's ``MultibodyPositionToGeometryPose`` poses mighty's geometry in a
 from __future__ import annotations
 
 import dataclasses
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -21,6 +22,7 @@ from pydrake.systems.rendering import MultibodyPositionToGeometryPose
 from ..blocks.ik_observer import IkObserver
 from ..config import WalkConfig
 from ..errors import ConfigError, StandingPoseError
+from ..extensions.toe_off import pitched_offset
 from ..plants import mighty
 from ..plants.pendulum import InvertedPendulumPlant
 from ..sim.diagram import WalkingDiagram, add_port_loggers
@@ -115,12 +117,15 @@ def _largest_reached(reach, q, start: float) -> float:
 def _stride_limit(config: WalkConfig) -> float:
     ik = ik_observer_for(config, max_iterations=60, tolerance_m=1e-7)
     h, y = config.com_height_m, config.foot_y_m
+    # With a toe-off the rear sole is pitched about its toe edge by up to toe_off_max_deg when it lifts.
+    phi = math.radians(config.toe_off_max_deg)
+    dx, dz = pitched_offset(phi, config.toe_off_edge_m) if phi > 0.0 else (0.0, 0.0)
 
     def reach(q, s):
         # The walk brings the COM over the front sole before the rear foot
         # leaves the ground, so the rear leg must reach a full stride behind it.
-        feet = [-s, y, 0.0, 0.0, -y, 0.0]
-        q, com_err, foot_err, ori_err = ik.solve(q, [0.0, 0.0, h], feet)
+        feet = [-s + dx, y, dz, 0.0, -y, 0.0]
+        q, com_err, foot_err, ori_err = ik.solve(q, [0.0, 0.0, h], feet, sole_pitch=(phi, 0.0))
         return q, max(com_err, foot_err, ori_err * 0.05) < REACH_TOLERANCE_M
 
     return _largest_reached(reach, ik.initial_positions(), 0.0)
@@ -167,11 +172,13 @@ def mighty_stride_limit_m(config: WalkConfig) -> float:
     flat at y = +-``foot_y_m``, the largest distance behind it at which the
     rear sole is reachable within the joint limits (0.1 mm): the walk
     carries the COM onto the front foot before the rear foot lifts, and
-    ``max_foot_lag_m`` keeps the lifted foot from trailing farther.  Cached
-    per (COM height, foot y, URDF).
+    ``max_foot_lag_m`` keeps the lifted foot from trailing farther.  With a
+    toe-off (``toe_off_max_deg``) the rear sole is pitched that much about its
+    toe edge.  Cached per (COM height, foot y, URDF, toe-off).
     """
     config.validate()
-    key = (float(config.com_height_m), float(config.foot_y_m), config.mighty_urdf)
+    key = (float(config.com_height_m), float(config.foot_y_m), config.mighty_urdf, float(config.toe_off_max_deg),
+           float(config.toe_off_edge_m))
     if key not in _STRIDE_LIMITS:
         _STRIDE_LIMITS[key] = _stride_limit(config)
     return _STRIDE_LIMITS[key]

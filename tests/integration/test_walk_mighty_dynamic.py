@@ -1,16 +1,21 @@
-"""mighty in Drake's full dynamics end to end: standing, the feed-forward, four steps, longer strides, and the
-baseline."""
+"""mighty in Drake's full dynamics end to end: standing, the feed-forward, four steps, longer strides (a toe-off past
+the flat-foot limit), and the baseline."""
 
 import dataclasses
+import math
 import warnings
 
 import numpy as np
 import pytest
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import EventStatus
 
 from simreg_drake.baseline.schedule import FootstepSchedule
+from simreg_drake.core.gait import SETTLED, GaitState
 from simreg_drake.models.mighty_dynamic import (build_mighty_dynamic_diagram, mighty_dynamic_walk_config,
                                                 run_mighty_dynamic_walk, simulate_mighty_dynamic)
 from simreg_drake.models.mighty_replay import mighty_walk_config
+from simreg_drake.plants import mighty
 from simreg_drake.sim.results import FullBodyResult
 
 
@@ -100,6 +105,47 @@ def test_dynamic_walk_at_longer_strides_takes_its_steps_and_stops(stride):
     assert max(r.landing_errors_m) < 0.01
     assert s["min_torso_height_fraction"] > 0.95
     assert s["final_com_speed"] < 0.05  # came to rest
+
+
+@pytest.mark.slow
+def test_dynamic_walk_past_the_flat_foot_limit_with_a_toe_off():
+    """Full dynamics at 0.14 m, past the flat-foot limit (the schedule's toe-off): six steps, the stop, at rest,
+    the torso up; the rear heel lifts in the double supports, and while it is up the desired ZMP stays on or
+    ahead of its toe edge (the real support), never over the lifted heel."""
+    cfg = dataclasses.replace(mighty_dynamic_walk_config(0.14), steps=6).validate()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        walking = build_mighty_dynamic_diagram(cfg, with_loggers=False)
+    toe, sat, gait, est = (walking.system(n) for n in ("toe_off", "zmp_saturator", "gait_transition",
+                                                        "com_estimator"))
+    plant, z_index = walking.plant, mighty.torso_z_index(walking.plant)
+    seen = {"pitch": 0.0, "behind_edge": -1.0, "torso": 1.0}
+
+    def watch(root):
+        flags = toe.toe_off_output.Eval(toe.GetMyContextFromRoot(root))
+        seen["pitch"] = max(seen["pitch"], *toe.sole_pitch_output.Eval(toe.GetMyContextFromRoot(root)))
+        g = GaitState(*gait.gait_state_output.Eval(gait.GetMyContextFromRoot(root)))
+        for k in (0, 1):
+            if flags[k] > 0.5:
+                zx = sat.desired_zmp_output.Eval(sat.GetMyContextFromRoot(root))[0]
+                seen["behind_edge"] = max(seen["behind_edge"], g.foot_xy(k)[0] + toe.edge_m - zx)
+        z = plant.GetPositions(plant.GetMyContextFromRoot(root))[z_index]
+        seen["torso"] = min(seen["torso"], z / walking.standing_torso_height_m)
+        return EventStatus.Succeeded()
+
+    sim = Simulator(walking.diagram)
+    context = sim.get_mutable_context()
+    walking.initialize(context)
+    sim.set_monitor(watch)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        sim.AdvanceTo(8.0)
+    g = GaitState(*gait.gait_state_output.Eval(gait.GetMyContextFromRoot(context)))
+    com = est.com_state_output.Eval(est.GetMyContextFromRoot(context))
+    assert seen["torso"] > 0.9 and g.steps_done == 6 and g.stage == SETTLED
+    assert math.hypot(com[2], com[3]) < 0.05  # at rest
+    assert seen["pitch"] > math.radians(5.0)  # (rate-bounded within the double support: about 10 deg)
+    assert seen["behind_edge"] <= 1e-9
 
 
 def test_zmp_preview_baseline_drives_the_full_body_on_the_simreg_schedule():

@@ -30,7 +30,8 @@ def test_systems_and_roles():
     systems, _ = _wired()
     assert set(systems) == {"scheduled_gait", "zmp_preview", "zmp_saturator", "ip_observer"}
     roles = controller_outputs(systems)
-    assert set(roles) == {"desired_com", "foot_positions", "support", "gait_state", "desired_zmp"}
+    assert set(roles) == {"desired_com", "foot_positions", "support", "gait_state", "desired_zmp", "sole_pitch"}
+    assert roles["sole_pitch"] is None  # flat soles
     assert roles["support"].get_system() is systems["scheduled_gait"]
     assert roles["desired_zmp"].get_system() is systems["zmp_saturator"]
 

@@ -34,9 +34,10 @@ def _saturate(sat, zmp, support):
 
 
 def test_saturator_ports_and_feedthrough():
-    """Saturator: inputs simulated_zmp(2), support -> desired_zmp(2), feedthrough from both."""
-    assert ports(SAT) == ([("simulated_zmp", 2), ("support", SUPPORT_SIZE)], [("desired_zmp", 2)])
-    assert feedthrough(SAT) == {("simulated_zmp", "desired_zmp"): True, ("support", "desired_zmp"): True}
+    """Saturator: inputs simulated_zmp(2), support, toe_off(2, optional) -> desired_zmp(2), feedthrough from each."""
+    assert ports(SAT) == ([("simulated_zmp", 2), ("support", SUPPORT_SIZE), ("toe_off", 2)], [("desired_zmp", 2)])
+    assert feedthrough(SAT) == {("simulated_zmp", "desired_zmp"): True, ("support", "desired_zmp"): True,
+                                ("toe_off", "desired_zmp"): True}
 
 
 @pytest.mark.parametrize("zmp,support", [

@@ -7,8 +7,9 @@ import pytest
 
 from simreg_drake.cli.commands import config_from_args
 from simreg_drake.errors import ConfigError
-from simreg_drake.models.mighty_dynamic import (DEFAULT_STRIDE_M, LONGEST_SCHEDULED_STRIDE_M,
-                                                mighty_dynamic_walk_config, stride_schedule)
+from simreg_drake.models.mighty_dynamic import (DEFAULT_STRIDE_M, FLAT_FOOT_STRIDE_M, LONGEST_SCHEDULED_STRIDE_M,
+                                                SCHEDULED_TOE_OFF_DEG, mighty_dynamic_walk_config, stride_schedule)
+from simreg_drake.models.mighty_replay import mighty_stride_limit_m, validate_mighty_config
 from simreg_drake.models.registry import model_spec
 
 
@@ -20,22 +21,34 @@ def test_the_default_stride_keeps_the_default_walk():
     assert short == dataclasses.replace(mighty_dynamic_walk_config(), stride_m=0.05)
 
 
-def test_the_schedule_runs_linearly_to_the_longest_stride():
+def test_the_schedule_runs_linearly_to_the_flat_foot_limit():
     """Beyond 0.07 m: lift-off tolerance 0.01 m, x pole -2.9, the swing to the landing point at the default
-    walk's bounds; r linear to 0.6."""
+    walk's bounds, flat feet; r linear to 0.6 at the flat-foot limit."""
     base = mighty_dynamic_walk_config()
-    end = mighty_dynamic_walk_config(LONGEST_SCHEDULED_STRIDE_M)
+    end = mighty_dynamic_walk_config(FLAT_FOOT_STRIDE_M)
     assert end.liftoff_tolerance_m == 0.01 and end.poles_x[0] == -2.9 and end.swing_to_landing_point
     assert (end.foot_max_speed_mps, end.foot_max_accel_mps2) == (base.foot_max_speed_mps, base.foot_max_accel_mps2)
     assert end.r == pytest.approx(0.6) and not base.swing_to_landing_point
-    mid = stride_schedule(0.5 * (DEFAULT_STRIDE_M + LONGEST_SCHEDULED_STRIDE_M))
+    assert end.toe_off_max_deg == 0.0 and base.toe_off_max_deg == 0.0
+    mid = stride_schedule(0.5 * (DEFAULT_STRIDE_M + FLAT_FOOT_STRIDE_M))
     assert mid["r"] == pytest.approx(0.75)
 
 
-@pytest.mark.parametrize("stride", [0.0, -0.1, 0.12, float("nan"), True])
+def test_past_the_flat_foot_limit_the_schedule_lifts_the_rear_heel():
+    """Past 0.116 m: the toe-off, r linear on to 0.45 at 0.14 m; without the toe-off the legs do not reach it."""
+    end = mighty_dynamic_walk_config(LONGEST_SCHEDULED_STRIDE_M)
+    assert end.toe_off_max_deg == SCHEDULED_TOE_OFF_DEG and end.r == pytest.approx(0.45)
+    assert (end.toe_off_start_m, end.toe_off_full_m) == (0.045, 0.09)
+    assert stride_schedule(0.128)["r"] == pytest.approx(0.525)
+    assert mighty_stride_limit_m(end) >= LONGEST_SCHEDULED_STRIDE_M
+    with pytest.raises(ConfigError, match="^stride_m: mighty's legs reach"):
+        validate_mighty_config(end.with_overrides(toe_off_max_deg=0.0))
+
+
+@pytest.mark.parametrize("stride", [0.0, -0.1, 0.15, float("nan"), True])
 def test_strides_outside_the_schedule_are_refused(stride):
     """A stride the schedule does not cover: ConfigError naming stride_m and the range."""
-    with pytest.raises(ConfigError, match=r"^stride_m: .*0\.116"):
+    with pytest.raises(ConfigError, match=r"^stride_m: .*0\.14"):
         stride_schedule(stride)
 
 
