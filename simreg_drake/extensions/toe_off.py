@@ -12,7 +12,8 @@ heel up 20 deg the COM may be 3 - 4 cm further ahead of the rear footprint
   phi* = ``max_rad`` * smoothstep((d - ``start_m``) / (``full_m`` - ``start_m``)),
   d = desired COM x - the rear footprint's x, rate-bounded to ``rate_radps``.
   It starts only once the desired ZMP is ahead of that toe edge (where the
-  lifted foot can still carry it); the pivot sole stays flat.
+  lifted foot can still carry it); the pivot sole stays flat, and once the
+  walk stops (its last touchdown) the heel comes down.
 * **Support.**  While a grounded foot's heel is up, its support is its toe
   edge only: ``toe_off`` flags it for
   :class:`~simreg_drake.blocks.zmp_saturator.ZmpSaturator`, which then
@@ -35,7 +36,7 @@ import math
 
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from ..core.gait import GAIT_STATE_SIZE, GaitState
+from ..core.gait import GAIT_STATE_SIZE, WALKING, GaitState
 from ..core.swing import swing_progress
 from ..errors import ConfigError
 
@@ -140,7 +141,7 @@ class ToeOff(LeafSystem):
             rear_x, _ = g.foot_xy(k)
             front_x, _ = g.foot_xy(1 - k)
             target = 0.0
-            if rear_x < front_x:  # a step is under way: the kicking foot is behind
+            if rear_x < front_x and g.stage == WALKING:  # a step is under way: the kicking foot is behind
                 d = float(self.desired_com_input.Eval(context)[0]) - rear_x
                 target = heel_lift_target(d, self._start, self._full, self._max)
                 # Start only with the desired ZMP ahead of the toe edge (the lifted foot's only support).

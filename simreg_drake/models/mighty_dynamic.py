@@ -75,7 +75,8 @@ from ..viz.recording import recording, set_walk_camera, visualizer_params
 from .controller import (add_goal_marker, add_live_panel, add_walking_controller, command_source,
                          commanded_config, connect_walk_command, controller_outputs, goal_of, initialize_feet,
                          logged_ports)
-from .mighty_replay import (IK_RESIDUAL_LOGGED_PORTS, ik_observer_for, mighty_walk_config, validate_mighty_config,
+from .mighty_replay import (IK_RESIDUAL_LOGGED_PORTS, ik_observer_for, mighty_stride_limit_m, mighty_walk_config,
+                            validate_mighty_config,
                             walk_length_m)
 
 #: Extra ports logged by the full-body diagram: (log name, system name, port name).
@@ -106,8 +107,9 @@ def stride_schedule(stride_m: float) -> dict:
     from the default walk's 0.9 at 0.07 m to 0.6 at the flat-foot limit :data:`FLAT_FOOT_STRIDE_M`
     (a slower walk, the rear foot lifting with the COM nearer to it).  Past the flat-foot limit a
     toe-off of :data:`SCHEDULED_TOE_OFF_DEG` (``toe_off_max_deg``: the rear heel lifts about the toe
-    edge in double support, from the desired COM 0.045 m ahead of the rear footprint, fully from
-    0.09 m) and ``r`` on, linear to 0.45 at 0.14 m.  ConfigError above the longest stride.
+    edge in double support, from the desired COM 0.06 m ahead of the rear footprint, fully from
+    0.12 m), adaptive stepping's step bound ``max_step_length_m`` at the reach with that toe-off, and
+    ``r`` on, linear to 0.35 at 0.14 m.  ConfigError above the longest stride.
     """
     if not (isinstance(stride_m, (int, float)) and not isinstance(stride_m, bool) and math.isfinite(stride_m)
             and 0.0 < stride_m <= LONGEST_SCHEDULED_STRIDE_M + 1e-12):
@@ -120,8 +122,8 @@ def stride_schedule(stride_m: float) -> dict:
         u = (stride_m - DEFAULT_STRIDE_M) / (FLAT_FOOT_STRIDE_M - DEFAULT_STRIDE_M)
         return {**fields, "r": 0.9 - 0.3 * u}
     u = (stride_m - FLAT_FOOT_STRIDE_M) / (LONGEST_SCHEDULED_STRIDE_M - FLAT_FOOT_STRIDE_M)
-    return {**fields, "r": 0.6 - 0.15 * u, "toe_off_max_deg": SCHEDULED_TOE_OFF_DEG, "toe_off_start_m": 0.045,
-            "toe_off_full_m": 0.09}
+    return {**fields, "r": 0.6 - 0.25 * u, "toe_off_max_deg": SCHEDULED_TOE_OFF_DEG, "toe_off_start_m": 0.06,
+            "toe_off_full_m": 0.12}
 
 
 def mighty_dynamic_walk_config(stride_m: float = DEFAULT_STRIDE_M) -> WalkConfig:
@@ -187,7 +189,7 @@ def mighty_dynamic_walk_config(stride_m: float = DEFAULT_STRIDE_M) -> WalkConfig
     --model mighty-dynamic --stride S`` starts from this preset at S).
     """
     base = mighty_walk_config()
-    return dataclasses.replace(
+    config = dataclasses.replace(
         base, steps=20, sole_toe_m=0.04, sole_heel_m=0.035, sole_side_m=0.03,
         max_foot_lag_m=0.01, swing_height_m=0.015, swing_profile="box", foot_max_speed_mps=0.6,
         foot_max_accel_mps2=3.0, land_on_circle=False, observer_bandwidth_radps=1.5, capture_margin_m=-0.02,
@@ -198,6 +200,10 @@ def mighty_dynamic_walk_config(stride_m: float = DEFAULT_STRIDE_M) -> WalkConfig
                                           max_stride_change_m=0.0, max_yaw_rate_radps=4.0,
                                           max_yaw_accel_radps2=40.0)).with_overrides(
         stride_m=stride_m, **stride_schedule(stride_m)).validate()
+    if config.toe_off_max_deg > 0.0:
+        # Adaptive stepping's step bound: mighty's reach with the rear heel lifted (mighty_stride_limit_m).
+        config = config.with_overrides(max_step_length_m=round(mighty_stride_limit_m(config), 4))
+    return config
 
 
 @dataclass
