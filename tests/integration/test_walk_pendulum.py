@@ -177,7 +177,7 @@ def test_undisturbed_baseline_walks_the_schedule_and_stops(nominal_pendulum):
     assert np.hypot(*r.com_state[-1, 2:4]) < 0.01
     assert point_in_polygon(support_region(r.support[-1], *CFG.sole), r.com_state[-1, 0:2])
     ports = controller_outputs({n: walking.system(n) for n in ("scheduled_gait", "ip_observer", "zmp_saturator")})
-    assert set(ports) == {"desired_com", "foot_positions", "support", "gait_state", "desired_zmp"}
+    assert set(ports) == {"desired_com", "foot_positions", "support", "gait_state", "desired_zmp", "sole_pitch"}
 
 
 def test_moderate_backward_push_mid_step(nominal_pendulum):

@@ -19,4 +19,4 @@ def test_walking_speed_is_the_touchdowns_mean_advance():
 def test_a_stride_outside_the_schedule_is_refused(capsys):
     """A stride beyond the legs' flat-foot limit: exit 2 naming the range, nothing run."""
     assert main(["--strides", "0.2"]) == 2
-    assert "0.116" in capsys.readouterr().err
+    assert "0.14" in capsys.readouterr().err
