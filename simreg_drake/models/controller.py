@@ -15,6 +15,7 @@ from ..blocks.swing_foot import SwingFootTrajectory
 from ..blocks.zmp_saturator import ZmpSaturator
 from ..config import WalkConfig
 from ..core.command import WALK_COMMAND_SIZE
+from ..errors import ConfigError
 from ..extensions.bounded_swing import BoundedFootTrajectory
 from ..extensions.toe_off import ToeOff
 
@@ -201,7 +202,6 @@ def add_live_panel(builder: DiagramBuilder, systems: dict, meshcat, push_system)
     the ``walk_command`` source, its pushes along the gait transition's ``heading`` into ``push_system``'s
     ``requested_pushes`` (a :class:`~simreg_drake.plants.push.PushForce` or ``PushSpatialForce``).
     Returns the panel (also ``systems["walk_command_source"]``)."""
-    from ..errors import ConfigError
     from ..viz.live_control import LiveControlPanel
     if meshcat is None:
         raise ConfigError("--interactive: needs a Meshcat (--meshcat)")

@@ -112,6 +112,11 @@ def test_new_fields_default_to_the_paper(default_config):
     (dict(liftoff_tolerance_m=-0.001), "liftoff_tolerance_m"),
     (dict(liftoff_tolerance_m=0.02), "liftoff_tolerance_m"),  # the soles stand 0.015 m from the midline
     (dict(liftoff_tolerance_m=True), "liftoff_tolerance_m"),
+    (dict(toe_off_max_deg=50.0), "toe_off_max_deg"),
+    (dict(toe_off_max_deg=-1.0), "toe_off_max_deg"),
+    (dict(toe_off_start_m=0.13), "toe_off_start_m, toe_off_full_m"),
+    (dict(toe_off_edge_m=0.0), "toe_off_edge_m"),
+    (dict(toe_off_unpitch_theta=0.0), "toe_off_unpitch_theta"),
 ])
 def test_bad_field_is_refused_naming_it(fields, field):
     """validate() raises ConfigError whose message starts with the bad field's name."""

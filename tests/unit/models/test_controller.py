@@ -1,6 +1,9 @@
 """simreg_drake.models.controller: the Fig. 8 controller added to a Diagram and wired to a plant's ports."""
 
+import dataclasses
+
 import numpy as np
+import pytest
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, PassThrough, ZeroOrderHold
 
@@ -9,10 +12,19 @@ from simreg_drake.blocks.low_pass_filter import FootTargetFilter
 from simreg_drake.blocks.walk_command import CommandSchedule, GoalCommand
 from simreg_drake.config import WalkAnywhereConfig, WalkConfig
 from simreg_drake.core.command import TimedCommand, WalkCommand
+from simreg_drake.errors import ConfigError
 from simreg_drake.extensions.bounded_swing import BoundedFootTrajectory
-from simreg_drake.models.controller import (COMMANDED_LOGGED_PORTS, LOGGED_PORTS, add_walking_controller,
-                                            command_source, commanded_config, connect_walk_command,
-                                            controller_outputs, initialize_feet, logged_ports)
+from simreg_drake.models.controller import (
+    COMMANDED_LOGGED_PORTS,
+    LOGGED_PORTS,
+    add_walking_controller,
+    command_source,
+    commanded_config,
+    connect_walk_command,
+    controller_outputs,
+    initialize_feet,
+    logged_ports,
+)
 from simreg_drake.models.mighty_dynamic import mighty_dynamic_walk_config
 from simreg_drake.sim.diagram import WalkingDiagram
 from tests.helpers.systems import update_once
@@ -216,3 +228,19 @@ def test_commanded_config_is_the_config_without_a_command():
     on = commanded_config(CFG, WalkCommand.velocity(0.1))
     assert on is not CFG and on.walk_anywhere.enabled and not CFG.walk_anywhere.enabled
     assert commanded_config(on, WalkCommand.goal(1.0, 0.0)) is on
+
+
+def test_toe_off_is_wired_between_the_swing_and_the_ik():
+    """With toe_off_max_deg the ToeOff block gives the IK's feet and sole pitches and the saturator's toe-edge flags;
+    walk-anywhere refuses it (the toe-off lifts the rear heel of a walk along +x)."""
+    systems, diagram = _controller(CFG.with_overrides(toe_off_max_deg=20.0))
+    roles = controller_outputs(systems)
+    toe = systems["toe_off"]
+    assert roles["foot_positions"].get_system() is toe and roles["sole_pitch"].get_system() is toe
+    assert controller_outputs(_controller()[0])["sole_pitch"] is None
+    sat = systems["zmp_saturator"]
+    # The saturator's toe_off input is wired (a diagram with it unconnected would leave it optional).
+    ctx = diagram.CreateDefaultContext()
+    assert sat.toe_off_input.HasValue(sat.GetMyContextFromRoot(ctx))
+    with pytest.raises(ConfigError, match="^toe_off_max_deg"):
+        _controller(dataclasses.replace(ENABLED, toe_off_max_deg=20.0))
