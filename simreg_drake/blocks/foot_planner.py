@@ -153,11 +153,9 @@ class FootPlanner(LeafSystem):
                     if grown > 0.0 and not self._to_landing:  # (the landing point is on the grown circle)
                         x, y = shifted_target(x, y, grown)
                         x = max(x, xi_x + a.capture_margin_m)
-                if self._to_landing and g.capture <= 0.5:
-                    x, y = landing_point_on_circle(y, g.kick0_x, g.kick0_y, g.radius)
-                if context.get_time() - g.liftoff_t < a.bounds.min_swing_s:
-                    x, y = clamp_to_step_bounds(x, y, px, py, a.bounds)
-            elif self._to_landing:
+            if self._to_landing and not (a is not None and g.capture > 0.5):
                 x, y = landing_point_on_circle(y, g.kick0_x, g.kick0_y, g.radius)
+            if a is not None and context.get_time() - g.liftoff_t < a.bounds.min_swing_s:
+                x, y = clamp_to_step_bounds(x, y, px, py, a.bounds)
             targets[2 * k:2 * k + 2] = x, y
         output.SetFromVector(targets)

@@ -200,10 +200,9 @@ def mighty_dynamic_walk_config(stride_m: float = DEFAULT_STRIDE_M) -> WalkConfig
                                           max_stride_change_m=0.0, max_yaw_rate_radps=4.0,
                                           max_yaw_accel_radps2=40.0)).with_overrides(
         stride_m=stride_m, **stride_schedule(stride_m)).validate()
-    if config.toe_off_max_deg > 0.0:
-        # Adaptive stepping's step bound: mighty's reach with the rear heel lifted (mighty_stride_limit_m).
-        config = config.with_overrides(max_step_length_m=round(mighty_stride_limit_m(config), 4))
-    return config
+    # Adaptive stepping's step bound: mighty's reach for this config, with the rear heel lifted when the
+    # schedule's toe-off is on (mighty_stride_limit_m; flat-footed, the replay's bound).
+    return config.with_overrides(max_step_length_m=round(mighty_stride_limit_m(config), 4))
 
 
 @dataclass

@@ -119,7 +119,7 @@ def _stride_limit(config: WalkConfig) -> float:
     h, y = config.com_height_m, config.foot_y_m
     # With a toe-off the rear sole is pitched about its toe edge by up to toe_off_max_deg when it lifts.
     phi = math.radians(config.toe_off_max_deg)
-    dx, dz = pitched_offset(phi, config.toe_off_edge_m) if phi > 0.0 else (0.0, 0.0)
+    dx, dz = pitched_offset(phi, config.toe_off_edge_m)  # (0, 0) with flat feet
 
     def reach(q, s):
         # The walk brings the COM over the front sole before the rear foot
