@@ -22,7 +22,7 @@ from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 from .core.foot_location import FootLocationParams
 from .core.polygon import Sole
 from .core.stepping import AdaptiveStepping, StepBounds
-from .core.swing import SWING_PROFILES
+from .core.swing import SWING_PROFILES, descent_duration_s
 from .errors import ConfigError
 
 #: ``reading`` values.  ``literal`` is the paper as printed (lateral reference on
@@ -385,6 +385,22 @@ class WalkConfig:
     the capture point.  Needs the bounded swing (``foot_max_speed_mps``);
     excludes ``land_on_circle``."""
 
+    touchdown_clearance_m: float = 0.0
+    """Beyond the paper, landing by descent: the swing profile comes down to
+    this height (m) over the landing point instead of to the ground, and
+    from there the foot comes straight down at ``touchdown_descent_mps``
+    until the plant reports it on the ground (the full body's
+    ``foot_contact``), so it touches with no horizontal speed and at a
+    known vertical one, wherever the ground is.  A foot that finds no
+    ground lands at ``touchdown_search_depth_m`` below the expected one.
+    The single support lasts the descent longer.  0: off (the paper: the
+    foot lands when it reaches the landing circle, theta = 1).  The straight
+    walk only (not walk-anywhere)."""
+    touchdown_descent_mps: float = 0.05
+    """Landing by descent: the foot's speed (m/s) straight down from ``touchdown_clearance_m``."""
+    touchdown_search_depth_m: float = 0.005
+    """Landing by descent: the lowest the foot goes looking for the ground, below the ground it expected (m)."""
+
     # --- toe-off (beyond the paper; extensions/toe_off.py) ---
     toe_off_max_deg: float = 0.0
     """Beyond the paper: in double support the rear sole's heel lifts about
@@ -516,6 +532,15 @@ class WalkConfig:
         return StepBounds(self.max_step_length_m, self.max_step_width_m, self.min_swing_s)
 
     @property
+    def touchdown_descent_s(self) -> float:
+        """Landing by descent: how long (s) the foot may come down looking for the ground (its
+        clearance and search depth at ``touchdown_descent_mps``); 0 when ``touchdown_clearance_m`` is 0."""
+        if self.touchdown_clearance_m <= 0.0:
+            return 0.0
+        return descent_duration_s(self.touchdown_clearance_m, self.touchdown_descent_mps,
+                                  self.touchdown_search_depth_m)
+
+    @property
     def adapts_steps(self) -> bool:
         """True when adaptive stepping acts: ``adaptive_stepping`` under ``reading: modified``."""
         return bool(self.adaptive_stepping) and self.reading == "modified"
@@ -587,6 +612,16 @@ class WalkConfig:
         if self.swing_to_landing_point and self.foot_max_speed_mps <= 0:
             raise ConfigError("swing_to_landing_point: needs the bounded swing (foot_max_speed_mps, "
                               "foot_max_accel_mps2 > 0); the paper's filter would jump the foot to its landing point")
+        v = self.touchdown_clearance_m
+        if not _finite(v) or v < 0.0 or (v > 0.0 and v >= self.swing_height_m):
+            raise ConfigError(f"touchdown_clearance_m: must be in [0, swing_height_m = {self.swing_height_m:g}) m "
+                              f"(0: off), got {v}")
+        v = self.touchdown_descent_mps
+        if not _finite(v) or not 0.0 < v <= 1.0:
+            raise ConfigError(f"touchdown_descent_mps: must be in (0, 1] m/s, got {v}")
+        v = self.touchdown_search_depth_m
+        if not _finite(v) or not 0.0 <= v <= 0.05:
+            raise ConfigError(f"touchdown_search_depth_m: must be in [0, 0.05] m, got {v}")
         if not _finite(self.r) or not 0.0 < self.r < 1.0:
             raise ConfigError(f"r: must be in (0, 1) (eq. 11), got {self.r}")
         if not _finite(self.stride_m) or self.stride_m < 0:
@@ -651,6 +686,9 @@ class WalkConfig:
             raise ConfigError(f"walk_anywhere: must be a mapping of WalkAnywhereConfig fields, "
                               f"got {self.walk_anywhere!r}")
         self.walk_anywhere.validate()
+        if self.touchdown_clearance_m > 0.0 and self.walk_anywhere.enabled:
+            raise ConfigError("touchdown_clearance_m: landing by descent is for the straight walk; set it to 0 "
+                              "for walk-anywhere")
         ticks = self.full_body.sensor_latency_s / self.control_period_s
         if abs(ticks - round(ticks)) > 1e-6:
             raise ConfigError(f"full_body.sensor_latency_s: must be a whole number of control periods "

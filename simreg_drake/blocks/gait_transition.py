@@ -11,7 +11,7 @@ from ..core.polygon import Sole, inside_edges, polygon_edges, project_edges, sol
 from ..core.stepping import (AdaptiveStepping, adapted_radius, capture_point, clamp_outside_inner_boundary,
                              clamp_to_step_bounds, pushed_toward_stance, recovery_kicking_foot,
                              within_step_bounds)
-from ..core.swing import landing_radius, swing_progress
+from ..core.swing import ARRIVED_THETA, landing_radius, swing_progress
 
 # The transition a tick's update makes (the ``transition`` cache entry): (kind, ...).
 _STAY = ("stay",)
@@ -79,6 +79,15 @@ class GaitTransition(LeafSystem):
     * the landed foot stands within the step bounds and outside eq. (8)'s
       inner boundary.
 
+    Beyond the paper, with ``descent_s`` > 0 (landing by descent, config
+    ``touchdown_clearance_m``): theta = 1 does not land the foot.  The tick
+    it gets there stores ``arrival_t``; from then the landing point stays
+    put (no radius change) while the swing foot comes straight down, and
+    the foot lands when ``foot_contact`` reports it on the ground, or
+    ``descent_s`` after its arrival (the descent's lowest point) if it
+    found no ground.  A contact at theta >= ``contact_touchdown_theta``
+    still lands it before it arrives.
+
     ``touchdown`` is 1 during the tick whose update lands the foot (or makes
     a transfer lift-off), so the simulated regulator can reset its ZMP to
     ``zmp_reset`` in the same tick: the desired ZMP before landing, or at a
@@ -111,7 +120,8 @@ class GaitTransition(LeafSystem):
     def __init__(self, *, sole: Sole, stride_m: float, r: float, steps: int, initial_feet,
                  first_swing_foot: str = "right", modified_reading: bool = True, settle_speed_mps: float = 0.05,
                  period_s: float = 0.001, contact_touchdown_theta: float = 1.0,
-                 adaptive: AdaptiveStepping | None = None, liftoff_tolerance_m: float = 0.0):
+                 adaptive: AdaptiveStepping | None = None, liftoff_tolerance_m: float = 0.0,
+                 descent_s: float = 0.0):
         super().__init__()
         self._sole = tuple(sole)
         self._stride, self._r, self._steps = float(stride_m), float(r), int(steps)
@@ -123,6 +133,7 @@ class GaitTransition(LeafSystem):
         # inside_edges' tolerance: a distance outside the polygon that still counts as inside (1e-12: none).
         self._liftoff_tol = max(float(liftoff_tolerance_m), 1e-12)
         self._adaptive = None if adaptive is None else AdaptiveStepping(*adaptive)
+        self._descent_s = float(descent_s)
         self.com_state_input = self.DeclareVectorInputPort("com_state", 4)
         self.desired_zmp_input = self.DeclareVectorInputPort("desired_zmp", 2)
         # Read by adaptive stepping only: its excursion outside the support asks for a recovery step.
@@ -203,6 +214,11 @@ class GaitTransition(LeafSystem):
             feet = self.filtered_foot_positions_input.Eval(context).tolist()
             if self._lands(g, feet, context):
                 return _LAND
+            if self._descent_s > 0.0:
+                if g.arrival_t > 0.0:
+                    return _STAY  # coming down: the landing point stays where it is
+                if self._progress(g, feet) >= ARRIVED_THETA:
+                    return ("arrive", context.get_time())
             if self._adaptive is None:
                 return _STAY
             radius = self._swing_radius(g, context)
@@ -239,6 +255,13 @@ class GaitTransition(LeafSystem):
             a = self._adaptive
             if context.get_time() - g.liftoff_t < a.bounds.min_swing_s - 1e-9:
                 return False
+        if self._descent_s > 0.0 and (g.arrival_t > 0.0 or theta >= ARRIVED_THETA):
+            # Landing by descent: over its landing point the foot comes down until it touches the
+            # ground, or until the descent's lowest point (the ground is not where it was expected).
+            t = context.get_time()
+            t_arrival = g.arrival_t if g.arrival_t > 0.0 else t
+            return t - t_arrival >= self._descent_s - 1e-9 or self._touches(g, context)
+        if self._adaptive is not None:
             k = g.kicking_foot
             fx, fy = feet[2 * k:2 * k + 2]
             px, py = g.foot_xy(1 - k)
@@ -252,7 +275,11 @@ class GaitTransition(LeafSystem):
                 return True
         elif theta >= 1.0:
             return True
-        if theta < self._contact_theta or not self.foot_contact_input.HasValue(context):
+        return theta >= self._contact_theta and self._touches(g, context)
+
+    def _touches(self, g: GaitState, context) -> bool:
+        """Does the plant report the kicking foot on the ground (``foot_contact``, when connected)?"""
+        if not self.foot_contact_input.HasValue(context):
             return False
         return self.foot_contact_input.Eval(context)[g.kicking_foot] > 0.5
 
@@ -323,6 +350,8 @@ class GaitTransition(LeafSystem):
         kind = t[0]
         if kind == "radius":
             g = g._replace(radius=t[1])
+        elif kind == "arrive":
+            g = g._replace(arrival_t=t[1])
         elif kind == "land":
             g = self._touchdown(g, self.filtered_foot_positions_input.Eval(context).tolist())
         elif kind == "lift":
@@ -353,7 +382,7 @@ class GaitTransition(LeafSystem):
             fx, fy = clamp_to_step_bounds(xy[0], xy[1], px, py, a.bounds)
             xy = fx, clamp_outside_inner_boundary(fy, py, k == LEFT, a.inner_boundary_offset_m)
         recovery = g.recovery > 0.5
-        g = g.with_foot(k, xy)._replace(phase=DOUBLE, pivot=float(k), recovery=0.0, capture=0.0)
+        g = g.with_foot(k, xy)._replace(phase=DOUBLE, pivot=float(k), recovery=0.0, capture=0.0, arrival_t=0.0)
         if recovery:  # not one of the walk's steps
             g = g._replace(recovery_steps=g.recovery_steps + 1)
         else:

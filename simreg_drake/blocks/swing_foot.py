@@ -4,7 +4,7 @@ from pydrake.systems.framework import LeafSystem
 
 from ..core.gait import GAIT_STATE_SIZE, GaitState
 from ..core.heading import Pose2, pose_swing_progress, timed_swing_progress
-from ..core.swing import swing_height_function, swing_progress
+from ..core.swing import descent_height, height_with_clearance, swing_height_function, swing_progress
 
 
 class SwingFootTrajectory(LeafSystem):
@@ -18,6 +18,15 @@ class SwingFootTrajectory(LeafSystem):
     draws half an ellipse of height h and lands on the circle of that
     radius around p_K0 (Fig. 7).  Beyond the paper, ``profile`` ``box``
     (:func:`~simreg_drake.core.swing.box_swing_height`) for the full body.
+
+    Beyond the paper, landing by descent (``clearance_m`` > 0, config
+    ``touchdown_clearance_m``): the profile comes down to ``clearance_m``
+    instead of 0 (:func:`~simreg_drake.core.swing.height_with_clearance`),
+    and once the gait state says the foot arrived over its landing point
+    (``arrival_t`` > 0) the foot comes straight down at ``descent_mps`` to
+    at most ``search_depth_m`` below the ground
+    (:func:`~simreg_drake.core.swing.descent_height`), until the gait
+    transition lands it.
 
     Walk-anywhere (a gait state with ``commanded`` = 1): theta is eq. (10)
     with yaw toward the planned landing pose
@@ -41,9 +50,13 @@ class SwingFootTrajectory(LeafSystem):
     """
 
     def __init__(self, swing_height_m: float, profile: str = "ellipse", yaw_length_m: float = 0.0475,
-                 min_swing_s: float = 0.0):
+                 min_swing_s: float = 0.0, *, clearance_m: float = 0.0, descent_mps: float = 0.05,
+                 search_depth_m: float = 0.005):
         super().__init__()
         self._h = float(swing_height_m)
+        self._clearance = float(clearance_m)
+        self._descent_mps = float(descent_mps)
+        self._depth = float(search_depth_m)
         self._height = swing_height_function(profile)
         self._yaw_length = float(yaw_length_m)
         self._min_swing = float(min_swing_s)
@@ -84,5 +97,11 @@ class SwingFootTrajectory(LeafSystem):
             else:
                 theta = swing_progress(p, g.kick0_xy, g.radius)
             out[3 * k:3 * k + 2] = p
-            out[3 * k + 2] = self._height(theta, self._h)
+            if self._clearance <= 0.0:
+                out[3 * k + 2] = self._height(theta, self._h)
+            elif g.arrival_t > 0.0:
+                out[3 * k + 2] = descent_height(self._clearance, self._descent_mps,
+                                                context.get_time() - g.arrival_t, self._depth)
+            else:
+                out[3 * k + 2] = height_with_clearance(self._height, theta, self._h, self._clearance)
         output.SetFromVector(out)

@@ -82,6 +82,9 @@ class GaitState(NamedTuple):
     """Walk-anywhere: time of the last touchdown (s)."""
     last_step_s: float = 0.0
     """Walk-anywhere: the last step's duration, touchdown to touchdown (s; 0 before the first)."""
+    arrival_t: float = 0.0
+    """Beyond the paper (landing by descent): when the swing foot arrived over its landing point
+    (theta of eq. 10 reached 1; s), 0 before it arrives and in double support."""
 
     @property
     def is_single(self) -> bool:

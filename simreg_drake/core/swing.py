@@ -61,6 +61,38 @@ def box_swing_height(theta: float, h: float) -> float:
     return h * (1.0 - _smoothstep((theta - 1.0 + BOX_DESCENT) / BOX_DESCENT))
 
 
+ARRIVED_THETA = 1.0 - 1e-9
+"""The swing progress from which the foot is over its landing point: the bounded swing stops on a
+point of the landing circle, so |p_K - p_K0| / radius = 1 only to rounding."""
+
+
+def height_with_clearance(height, theta: float, h: float, clearance_m: float) -> float:
+    """Beyond the paper (landing by descent): ``height(theta, h)`` brought down to ``clearance_m``, not 0.
+
+    Up to theta = 1/2 (the ellipse's apex; the box holds h there) the
+    profile is unchanged; after it z = c + (h - c) height(theta, h) / h, so
+    the foot arrives over its landing point (theta = 1) at the clearance c
+    (m) with the profile's slope scaled, and comes down from there by
+    :func:`descent_height`.  c = 0: the profile itself.
+    """
+    z = height(theta, h)
+    if clearance_m <= 0.0 or theta <= 0.5 or h <= 0.0:
+        return z
+    return clearance_m + (h - clearance_m) * z / h
+
+
+def descent_height(clearance_m: float, speed_mps: float, elapsed_s: float, depth_m: float) -> float:
+    """Beyond the paper (landing by descent): the foot's height (m) ``elapsed_s`` after it arrived over
+    its landing point at ``clearance_m``, coming straight down at ``speed_mps`` to at most ``depth_m``
+    below the ground it expected: z = max(c - v t, -depth)."""
+    return max(clearance_m - speed_mps * max(elapsed_s, 0.0), -depth_m)
+
+
+def descent_duration_s(clearance_m: float, speed_mps: float, depth_m: float) -> float:
+    """How long (s) the descent of :func:`descent_height` takes to reach its lowest point."""
+    return (clearance_m + depth_m) / speed_mps
+
+
 def swing_height_function(profile: str):
     """The height function (theta, h) -> z (m) of a ``swing_profile`` name (:data:`SWING_PROFILES`)."""
     if profile not in SWING_PROFILES:

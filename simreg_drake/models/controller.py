@@ -95,7 +95,7 @@ def add_walking_controller(builder: DiagramBuilder, config: WalkConfig, com_stat
             first_swing_foot=c.first_swing_foot, modified_reading=c.reading == "modified",
             settle_speed_mps=c.settle_speed_mps, period_s=c.control_period_s,
             contact_touchdown_theta=contact_touchdown_theta, adaptive=c.adaptive,
-            liftoff_tolerance_m=c.liftoff_tolerance_m))
+            liftoff_tolerance_m=c.liftoff_tolerance_m, descent_s=c.touchdown_descent_s))
     s["foot_planner"] = builder.AddNamedSystem("foot_planner", FootPlanner(
         c.foot_location, land_on_circle=c.land_on_circle, swing_to_landing=c.swing_to_landing_point,
         adaptive=None if commanded else c.adaptive,
@@ -112,7 +112,8 @@ def add_walking_controller(builder: DiagramBuilder, config: WalkConfig, com_stat
         s["foot_filter"] = builder.AddNamedSystem("foot_filter", FootTargetFilter(c.filter_tau_s, 4))
     s["swing_foot"] = builder.AddNamedSystem("swing_foot", SwingFootTrajectory(
         c.swing_height_m, c.swing_profile, yaw_length_m=c.sole_half_length_m,
-        min_swing_s=c.walk_anywhere.min_swing_s if commanded else 0.0))
+        min_swing_s=c.walk_anywhere.min_swing_s if commanded else 0.0, clearance_m=c.touchdown_clearance_m,
+        descent_mps=c.touchdown_descent_mps, search_depth_m=c.touchdown_search_depth_m))
     s["ip_observer"] = builder.AddNamedSystem("ip_observer", IpObserver(
         gravity_mps2=c.gravity_mps2, com_height_m=c.com_height_m,
         observer_bandwidth_radps=c.observer_bandwidth_radps, initial_com_m=c.initial_com_m))

@@ -95,6 +95,11 @@ FLAT_FOOT_STRIDE_M = 0.116
 LONGEST_SCHEDULED_STRIDE_M = 0.14
 #: The schedule's toe-off (deg) past the flat-foot limit: mighty then reaches 0.154 m (0.136 m at 10 deg).
 SCHEDULED_TOE_OFF_DEG = 20.0
+#: The schedule's landing by descent beyond the default stride: the swing foot arrives this high (m)
+#: over its landing point ...
+SCHEDULED_TOUCHDOWN_CLEARANCE_M = 0.002
+#: ... and comes down from there at this speed (m/s) until the plant reports it on the ground.
+SCHEDULED_TOUCHDOWN_DESCENT_MPS = 0.1
 
 
 def stride_schedule(stride_m: float) -> dict:
@@ -103,7 +108,9 @@ def stride_schedule(stride_m: float) -> dict:
     Up to :data:`DEFAULT_STRIDE_M`: none (the default walk's).  Beyond it, up to
     :data:`LONGEST_SCHEDULED_STRIDE_M`: ``liftoff_tolerance_m`` 0.01, the first x pole -2.9 (against
     -3), ``swing_to_landing_point`` (the foot goes straight for its landing point at the swing's
-    bounds, 0.6 m/s and 3 m/s^2, and lands at rest), and the goal offset ``r``, linear in the stride
+    bounds, 0.6 m/s and 3 m/s^2, and comes to rest over it), landing by descent (it arrives
+    :data:`SCHEDULED_TOUCHDOWN_CLEARANCE_M` above its landing point and comes straight down at
+    :data:`SCHEDULED_TOUCHDOWN_DESCENT_MPS` until it touches), and the goal offset ``r``, linear in the stride
     from the default walk's 0.9 at 0.07 m to 0.6 at the flat-foot limit :data:`FLAT_FOOT_STRIDE_M`
     (a slower walk, the rear foot lifting with the COM nearer to it).  Past the flat-foot limit a
     toe-off of :data:`SCHEDULED_TOE_OFF_DEG` (``toe_off_max_deg``: the rear heel lifts about the toe
@@ -117,7 +124,9 @@ def stride_schedule(stride_m: float) -> dict:
                           f"{LONGEST_SCHEDULED_STRIDE_M}] m, got {stride_m!r}")
     if stride_m <= DEFAULT_STRIDE_M:
         return {}
-    fields = {"liftoff_tolerance_m": 0.01, "poles_x": [-2.9, -6.0, -10.0], "swing_to_landing_point": True}
+    fields = {"liftoff_tolerance_m": 0.01, "poles_x": [-2.9, -6.0, -10.0], "swing_to_landing_point": True,
+              "touchdown_clearance_m": SCHEDULED_TOUCHDOWN_CLEARANCE_M,
+              "touchdown_descent_mps": SCHEDULED_TOUCHDOWN_DESCENT_MPS}
     if stride_m <= FLAT_FOOT_STRIDE_M + 1e-12:
         u = (stride_m - DEFAULT_STRIDE_M) / (FLAT_FOOT_STRIDE_M - DEFAULT_STRIDE_M)
         return {**fields, "r": 0.9 - 0.3 * u}

@@ -163,3 +163,41 @@ def test_zmp_preview_baseline_drives_the_full_body_on_the_simreg_schedule():
     assert kinds[0][:2] == ("liftoff", "right") and abs(kinds[0][2] - 0.224) <= 2e-3
     assert kinds[1][:2] == ("touchdown", "right") and abs(kinds[1][2] - 0.798) <= 2e-3
     assert max(r.landing_errors_m) < 0.01
+
+
+@pytest.mark.slow
+def test_landing_by_descent_touches_down_without_sliding_on_friction_half():
+    """The 0.1 m schedule lands by descent: on ground friction 0.5 every touchdown comes after the foot's arrival over
+    its landing point, the sole touching at under 0.08 m/s across (0.2 m/s without the descent, sliding on the cone);
+    six steps and the stop, no fall."""
+    cfg = dataclasses.replace(mighty_dynamic_walk_config(0.1), steps=6)
+    cfg = dataclasses.replace(cfg, full_body=dataclasses.replace(cfg.full_body, friction=0.5)).validate()
+    assert cfg.touchdown_clearance_m > 0.0
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        walking = build_mighty_dynamic_diagram(cfg, with_loggers=False)
+    gait, plant = walking.system("gait_transition"), walking.plant
+    soles = [plant.GetFrameByName(mighty.LEFT_SOLE_FRAME), plant.GetFrameByName(mighty.RIGHT_SOLE_FRAME)]
+    last, touchdowns = {}, []
+
+    def watch(root):
+        g = GaitState(*gait.gait_state_output.Eval(gait.GetMyContextFromRoot(root)))
+        if last.get("single") and not g.is_single:
+            touchdowns.append((last["arrival_t"], last["speed"]))
+        if g.is_single:
+            v = soles[g.kicking_foot].CalcSpatialVelocityInWorld(plant.GetMyContextFromRoot(root)).translational()
+            last.update(arrival_t=g.arrival_t, speed=math.hypot(v[0], v[1]))
+        last["single"] = g.is_single
+        return EventStatus.Succeeded()
+
+    sim = Simulator(walking.diagram)
+    context = sim.get_mutable_context()
+    walking.initialize(context)
+    sim.set_monitor(watch)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        sim.AdvanceTo(6.0)
+    g = GaitState(*gait.gait_state_output.Eval(gait.GetMyContextFromRoot(context)))
+    assert g.steps_done == 6 and g.stage == SETTLED and len(touchdowns) == 6
+    assert all(arrival > 0.0 for arrival, _ in touchdowns)
+    assert max(speed for _, speed in touchdowns) < 0.08, touchdowns

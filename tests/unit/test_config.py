@@ -117,6 +117,13 @@ def test_new_fields_default_to_the_paper(default_config):
     (dict(toe_off_start_m=0.13), "toe_off_start_m, toe_off_full_m"),
     (dict(toe_off_edge_m=0.0), "toe_off_edge_m"),
     (dict(toe_off_unpitch_theta=0.0), "toe_off_unpitch_theta"),
+    (dict(touchdown_clearance_m=-0.001), "touchdown_clearance_m"),
+    (dict(touchdown_clearance_m=0.01), "touchdown_clearance_m"),  # not below swing_height_m (0.01)
+    (dict(touchdown_clearance_m=0.003, walk_anywhere=WalkAnywhereConfig(enabled=True)),
+     "touchdown_clearance_m"),
+    (dict(touchdown_descent_mps=0.0), "touchdown_descent_mps"),
+    (dict(touchdown_descent_mps=2.0), "touchdown_descent_mps"),
+    (dict(touchdown_search_depth_m=-0.001), "touchdown_search_depth_m"),
 ])
 def test_bad_field_is_refused_naming_it(fields, field):
     """validate() raises ConfigError whose message starts with the bad field's name."""

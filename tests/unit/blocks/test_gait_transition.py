@@ -189,6 +189,35 @@ def test_gait_transition_touchdown_on_contact_late_in_the_swing():
     assert GT.touchdown_output.Eval(ctx)[0] == 0.0
 
 
+def test_gait_transition_landing_by_descent():
+    """Landing by descent: theta = 1 stores the arrival; the foot lands on contact, or descent_s after it."""
+    c = CFG
+    gt = GaitTransition(sole=c.sole, stride_m=c.stride_m, r=c.r, steps=c.steps, initial_feet=c.initial_feet,
+                        period_s=c.control_period_s, contact_touchdown_theta=0.8, descent_s=0.16)
+    over = [0.0, FY, 0.3, -FY]  # on the landing circle (radius 0.3)
+    ctx = context(gt, single_right_swing(), feet=over)
+    ctx.SetTime(1.0)
+    fix(gt, ctx, foot_contact=(1, 0))
+    assert gt.touchdown_output.Eval(ctx)[0] == 0.0  # theta = 1 no longer lands
+    g = step(gt, ctx)
+    assert g.is_single and g.arrival_t == 1.0
+    gt.set_gait_state(ctx, g)
+    for t, contact, lands in ((1.1, (1, 0), False), (1.1, (1, 1), True), (1.16, (1, 0), True)):
+        ctx.SetTime(t)
+        fix(gt, ctx, foot_contact=contact)
+        assert gt.touchdown_output.Eval(ctx)[0] == float(lands), (t, contact)
+    ctx.SetTime(1.1)
+    fix(gt, ctx, foot_contact=(1, 1))
+    g = step(gt, ctx)
+    assert g.phase == DOUBLE and g.arrival_t == 0.0 and g.steps_done == 1
+    np.testing.assert_allclose(g.foot_xy(RIGHT), [0.3, -FY])
+    # Before the arrival a contact late in the swing still lands; early in it, not.
+    for x, lands in ((0.27, True), (0.2, False)):
+        ctx = context(gt, single_right_swing(), feet=[0.0, FY, x, -FY])
+        fix(gt, ctx, foot_contact=(1, 1))
+        assert gt.touchdown_output.Eval(ctx)[0] == float(lands), x
+
+
 def test_gait_transition_left_swing_touchdown():
     """A left swing (pivot right) lands the left foot and makes it the pivot."""
     g0 = gait(phase=SINGLE, pivot=RIGHT, right=(0.3, -FY), kick0=(0.0, FY), radius=0.6, steps=1, ref=(0.57, -FY))

@@ -11,7 +11,7 @@ from simreg_drake.blocks.swing_foot import SwingFootTrajectory
 from simreg_drake.config import WalkConfig
 from simreg_drake.core.gait import (DOUBLE, GAIT_STATE_SIZE, LEFT, RIGHT, SETTLED, SINGLE, STOPPING, WALKING,
                                     GaitState)
-from simreg_drake.core.swing import box_swing_height
+from simreg_drake.core.swing import box_swing_height, descent_height, height_with_clearance
 from simreg_drake.errors import ConfigError
 from tests.helpers.systems import feedthrough, fix, ports, simulate_open_loop
 
@@ -82,6 +82,27 @@ def test_swing_box_profile():
             box_swing_height(x / 0.3, 0.015), rel=1e-12)
     with pytest.raises(ConfigError, match="^swing_profile"):
         SwingFootTrajectory(0.01, "square")
+
+
+def test_swing_landing_by_descent():
+    """Landing by descent: the box comes down to the clearance, then (arrival_t set) straight down in time."""
+    c, v, d = 0.003, 0.05, 0.005
+    swing = SwingFootTrajectory(0.015, "box", clearance_m=c, descent_mps=v, search_depth_m=d)
+    g = single_right_swing()
+    for x in (0.03, 0.2, 0.28, 0.3):
+        assert feet_out(g, [0.0, FY, x, -FY], swing)[5] == pytest.approx(
+            height_with_clearance(box_swing_height, x / 0.3, 0.015, c), rel=1e-12)
+    assert feet_out(g, [0.0, FY, 0.3, -FY], swing)[5] == pytest.approx(c)
+    arrived = g._replace(arrival_t=0.5)
+    for t in (0.5, 0.52, 0.56, 0.7, 2.0):
+        ctx = swing.CreateDefaultContext()
+        ctx.SetTime(t)
+        fix(swing, ctx, gait_state=list(arrived), filtered_foot_positions=[0.0, FY, 0.3, -FY])
+        out = swing.foot_positions_output.Eval(ctx)
+        np.testing.assert_allclose(out[:5], [0.0, FY, 0.0, 0.3, -FY])
+        assert out[5] == pytest.approx(descent_height(c, v, t - 0.5, d), abs=1e-15)
+    # Off (clearance 0): arrival_t is ignored and the profile lands at 0.
+    assert feet_out(arrived, [0.0, FY, 0.3, -FY], SwingFootTrajectory(0.015, "box"))[5] == 0.0
 
 
 def test_swing_short_simulation_draws_half_an_ellipse():

@@ -7,7 +7,8 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from simreg_drake.core.swing import (BOX_DESCENT, BOX_RISE, SWING_PROFILES, box_swing_height, landing_radius,
+from simreg_drake.core.swing import (ARRIVED_THETA, BOX_DESCENT, BOX_RISE, SWING_PROFILES, box_swing_height,
+                                     descent_duration_s, descent_height, height_with_clearance, landing_radius,
                                      swing_height, swing_height_function, swing_progress)
 from simreg_drake.errors import ConfigError
 
@@ -100,3 +101,37 @@ def test_swing_kernels_finite(v, radius):
     values = [landing_radius(v[0], v[1], v[2]), swing_progress((v[0], v[1]), (v[2], v[3]), radius),
               swing_height(v[4], abs(v[5])), box_swing_height(v[4], abs(v[5]))]
     assert all(math.isfinite(x) for x in values), values
+
+
+@pytest.mark.parametrize("height", [swing_height, box_swing_height])
+def test_height_with_clearance_ends_at_the_clearance(height):
+    """With a clearance c the profile is unchanged up to theta = 1/2, then ends at c (not 0), continuously."""
+    h, c = 0.012, 0.003
+    for theta in (0.0, 0.1, 0.3, 0.5):
+        assert height_with_clearance(height, theta, h, c) == height(theta, h)
+    assert height_with_clearance(height, 1.0, h, c) == pytest.approx(c, abs=1e-15)
+    assert height_with_clearance(height, 0.5 + 1e-9, h, c) == pytest.approx(h, abs=1e-6)
+    for theta in np.linspace(0.5, 1.0, 11):  # above the clearance all the way down
+        assert c - 1e-15 <= height_with_clearance(height, theta, h, c) <= h + 1e-15
+    assert height_with_clearance(height, 0.9, h, 0.0) == height(0.9, h)
+
+
+def test_descent_height_and_duration():
+    """The descent: z = max(c - v t, -depth); it reaches its lowest point after (c + depth) / v."""
+    c, v, d = 0.003, 0.05, 0.005
+    assert descent_height(c, v, 0.0, d) == c
+    assert descent_height(c, v, -1.0, d) == c  # before the arrival: at the clearance
+    assert descent_height(c, v, 0.02, d) == pytest.approx(0.002)
+    assert descent_height(c, v, 0.06, d) == pytest.approx(0.0, abs=1e-15)
+    assert descent_height(c, v, 1.0, d) == -d
+    assert descent_duration_s(c, v, d) == pytest.approx(0.16)
+    assert descent_height(c, v, descent_duration_s(c, v, d), d) == pytest.approx(-d)
+
+
+def test_arrived_theta_admits_rounding_only():
+    """A point put on the landing circle by its coordinates counts as arrived; 1 um inside does not."""
+    r = 0.21
+    for a in np.linspace(-1.2, 1.2, 25):
+        p = (0.01 + r * math.cos(a), -0.04 + r * math.sin(a))
+        assert swing_progress(p, (0.01, -0.04), r) >= ARRIVED_THETA
+    assert swing_progress((0.01 + r - 1e-6, -0.04), (0.01, -0.04), r) < ARRIVED_THETA

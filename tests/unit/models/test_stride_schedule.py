@@ -8,7 +8,9 @@ import pytest
 from simreg_drake.cli.commands import config_from_args
 from simreg_drake.errors import ConfigError
 from simreg_drake.models.mighty_dynamic import (DEFAULT_STRIDE_M, FLAT_FOOT_STRIDE_M, LONGEST_SCHEDULED_STRIDE_M,
-                                                SCHEDULED_TOE_OFF_DEG, mighty_dynamic_walk_config, stride_schedule)
+                                                SCHEDULED_TOE_OFF_DEG, SCHEDULED_TOUCHDOWN_CLEARANCE_M,
+                                                SCHEDULED_TOUCHDOWN_DESCENT_MPS, mighty_dynamic_walk_config,
+                                                stride_schedule)
 from simreg_drake.models.mighty_replay import mighty_stride_limit_m, validate_mighty_config
 from simreg_drake.models.registry import model_spec
 
@@ -23,12 +25,15 @@ def test_the_default_stride_keeps_the_default_walk():
 
 def test_the_schedule_runs_linearly_to_the_flat_foot_limit():
     """Beyond 0.07 m: lift-off tolerance 0.01 m, x pole -2.9, the swing to the landing point at the default
-    walk's bounds, flat feet; r linear to 0.6 at the flat-foot limit."""
+    walk's bounds, landing by descent, flat feet; r linear to 0.6 at the flat-foot limit."""
     base = mighty_dynamic_walk_config()
     end = mighty_dynamic_walk_config(FLAT_FOOT_STRIDE_M)
     assert end.liftoff_tolerance_m == 0.01 and end.poles_x[0] == -2.9 and end.swing_to_landing_point
     assert (end.foot_max_speed_mps, end.foot_max_accel_mps2) == (base.foot_max_speed_mps, base.foot_max_accel_mps2)
     assert end.r == pytest.approx(0.6) and not base.swing_to_landing_point
+    assert (end.touchdown_clearance_m, end.touchdown_descent_mps) == (SCHEDULED_TOUCHDOWN_CLEARANCE_M,
+                                                                      SCHEDULED_TOUCHDOWN_DESCENT_MPS)
+    assert base.touchdown_clearance_m == 0.0 and end.touchdown_descent_s > 0.0
     assert end.toe_off_max_deg == 0.0 and base.toe_off_max_deg == 0.0
     mid = stride_schedule(0.5 * (DEFAULT_STRIDE_M + FLAT_FOOT_STRIDE_M))
     assert mid["r"] == pytest.approx(0.75)
