@@ -108,9 +108,10 @@ def stride_schedule(stride_m: float) -> dict:
     Up to :data:`DEFAULT_STRIDE_M`: none (the default walk's).  Beyond it, up to
     :data:`LONGEST_SCHEDULED_STRIDE_M`: ``liftoff_tolerance_m`` 0.01, the first x pole -2.9 (against
     -3), ``swing_to_landing_point`` (the foot goes straight for its landing point at the swing's
-    bounds, 0.6 m/s and 3 m/s^2, and comes to rest over it), landing by descent (it arrives
-    :data:`SCHEDULED_TOUCHDOWN_CLEARANCE_M` above its landing point and comes straight down at
-    :data:`SCHEDULED_TOUCHDOWN_DESCENT_MPS` until it touches), and the goal offset ``r``, linear in the stride
+    bounds, 0.6 m/s and 3 m/s^2, and comes to rest over it), up to the flat-foot limit landing by
+    descent (it arrives :data:`SCHEDULED_TOUCHDOWN_CLEARANCE_M` above its landing point and comes
+    straight down at :data:`SCHEDULED_TOUCHDOWN_DESCENT_MPS` until it touches; past the limit it
+    felled the 0.12 m walk), and the goal offset ``r``, linear in the stride
     from the default walk's 0.9 at 0.07 m to 0.6 at the flat-foot limit :data:`FLAT_FOOT_STRIDE_M`
     (a slower walk, the rear foot lifting with the COM nearer to it).  Past the flat-foot limit a
     toe-off of :data:`SCHEDULED_TOE_OFF_DEG` (``toe_off_max_deg``: the rear heel lifts about the toe
@@ -124,12 +125,11 @@ def stride_schedule(stride_m: float) -> dict:
                           f"{LONGEST_SCHEDULED_STRIDE_M}] m, got {stride_m!r}")
     if stride_m <= DEFAULT_STRIDE_M:
         return {}
-    fields = {"liftoff_tolerance_m": 0.01, "poles_x": [-2.9, -6.0, -10.0], "swing_to_landing_point": True,
-              "touchdown_clearance_m": SCHEDULED_TOUCHDOWN_CLEARANCE_M,
-              "touchdown_descent_mps": SCHEDULED_TOUCHDOWN_DESCENT_MPS}
+    fields = {"liftoff_tolerance_m": 0.01, "poles_x": [-2.9, -6.0, -10.0], "swing_to_landing_point": True}
     if stride_m <= FLAT_FOOT_STRIDE_M + 1e-12:
         u = (stride_m - DEFAULT_STRIDE_M) / (FLAT_FOOT_STRIDE_M - DEFAULT_STRIDE_M)
-        return {**fields, "r": 0.9 - 0.3 * u}
+        return {**fields, "r": 0.9 - 0.3 * u, "touchdown_clearance_m": SCHEDULED_TOUCHDOWN_CLEARANCE_M,
+                "touchdown_descent_mps": SCHEDULED_TOUCHDOWN_DESCENT_MPS}
     u = (stride_m - FLAT_FOOT_STRIDE_M) / (LONGEST_SCHEDULED_STRIDE_M - FLAT_FOOT_STRIDE_M)
     return {**fields, "r": 0.6 - 0.25 * u, "toe_off_max_deg": SCHEDULED_TOE_OFF_DEG, "toe_off_start_m": 0.06,
             "toe_off_full_m": 0.12}

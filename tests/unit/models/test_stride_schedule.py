@@ -40,10 +40,11 @@ def test_the_schedule_runs_linearly_to_the_flat_foot_limit():
 
 
 def test_past_the_flat_foot_limit_the_schedule_lifts_the_rear_heel():
-    """Past 0.116 m: the toe-off and the step bound of its reach, r linear on to 0.35 at 0.14 m; without the toe-off
-    the legs do not reach it."""
+    """Past 0.116 m: the toe-off and the step bound of its reach, r linear on to 0.35 at 0.14 m, no landing by
+    descent; without the toe-off the legs do not reach it."""
     end = mighty_dynamic_walk_config(LONGEST_SCHEDULED_STRIDE_M)
     assert end.toe_off_max_deg == SCHEDULED_TOE_OFF_DEG and end.r == pytest.approx(0.35)
+    assert end.touchdown_clearance_m == 0.0  # the toe-off's walks land on contact, as they were tuned
     assert (end.toe_off_start_m, end.toe_off_full_m) == (0.06, 0.12)
     assert end.max_step_length_m == pytest.approx(mighty_stride_limit_m(end), abs=1e-4) and end.max_step_length_m > 0.15
     assert stride_schedule(0.128)["r"] == pytest.approx(0.475)
