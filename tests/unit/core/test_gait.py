@@ -19,13 +19,14 @@ def _single_right_swing(**fields):
 
 
 def test_fields_and_constants():
-    """GaitState has the fields of the gait_state port in order (adaptive stepping's, then walk-anywhere's);
+    """GaitState has the fields of the gait_state port in order (adaptive stepping's, walk-anywhere's, then landing
+    by descent's);
     Support its 6 then the soles' yaws; the sizes are the fields' counts."""
     assert GaitState._fields == ("phase", "pivot", "left_x", "left_y", "right_x", "right_y", "kick0_x", "kick0_y",
                                  "radius", "steps_done", "stage", "ref_x", "ref_y",
                                  "liftoff_t", "recovery", "recovery_steps", "capture",
                                  "commanded", "left_yaw", "right_yaw", "kick0_yaw", "landing_x", "landing_y",
-                                 "landing_yaw", "stride_u", "stride_w", "t_touchdown", "last_step_s")
+                                 "landing_yaw", "stride_u", "stride_w", "t_touchdown", "last_step_s", "arrival_t")
     assert GAIT_STATE_SIZE == len(GaitState._fields)
     assert Support._fields == ("left_x", "left_y", "right_x", "right_y", "left_down", "right_down",
                                "left_yaw", "right_yaw")
