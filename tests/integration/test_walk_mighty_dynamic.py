@@ -41,6 +41,18 @@ def _at(result, t):
     return int(np.searchsorted(result.t, t - 1e-9))
 
 
+def _watched_walk(walking, watch, duration_s):
+    """Simulates a built walk ``duration_s`` with ``watch`` as the simulator's monitor; returns the root context."""
+    sim = Simulator(walking.diagram)
+    context = sim.get_mutable_context()
+    walking.initialize(context)
+    sim.set_monitor(watch)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        sim.AdvanceTo(duration_s)
+    return context
+
+
 def test_mighty_stands_in_full_dynamics(standing_plain):
     """Standing 1.5 s on PD servos: no fall, COM within 5 mm, both feet loaded, measured ZMP between them."""
     r = standing_plain
@@ -133,13 +145,7 @@ def test_dynamic_walk_past_the_flat_foot_limit_with_a_toe_off():
         seen["torso"] = min(seen["torso"], z / walking.standing_torso_height_m)
         return EventStatus.Succeeded()
 
-    sim = Simulator(walking.diagram)
-    context = sim.get_mutable_context()
-    walking.initialize(context)
-    sim.set_monitor(watch)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        sim.AdvanceTo(8.0)
+    context = _watched_walk(walking, watch, 8.0)
     g = GaitState(*gait.gait_state_output.Eval(gait.GetMyContextFromRoot(context)))
     com = est.com_state_output.Eval(est.GetMyContextFromRoot(context))
     assert seen["torso"] > 0.9 and g.steps_done == 6 and g.stage == SETTLED
@@ -190,13 +196,7 @@ def test_landing_by_descent_touches_down_without_sliding_on_friction_half():
         last["single"] = g.is_single
         return EventStatus.Succeeded()
 
-    sim = Simulator(walking.diagram)
-    context = sim.get_mutable_context()
-    walking.initialize(context)
-    sim.set_monitor(watch)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        sim.AdvanceTo(6.0)
+    context = _watched_walk(walking, watch, 6.0)
     g = GaitState(*gait.gait_state_output.Eval(gait.GetMyContextFromRoot(context)))
     assert g.steps_done == 6 and g.stage == SETTLED and len(touchdowns) == 6
     assert all(arrival > 0.0 for arrival, _ in touchdowns)
