@@ -390,7 +390,7 @@ class WalkConfig:
     this height (m) over the landing point instead of to the ground, and
     from there the foot comes straight down at ``touchdown_descent_mps``
     until the plant reports it on the ground (the full body's
-    ``foot_contact``), so it touches with no horizontal speed and at a
+    ``foot_contact``), so it touches with little horizontal speed and at a
     known vertical one, wherever the ground is.  A foot that finds no
     ground lands at ``touchdown_search_depth_m`` below the expected one.
     The single support lasts the descent longer.  0: off (the paper: the

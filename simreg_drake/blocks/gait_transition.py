@@ -81,8 +81,8 @@ class GaitTransition(LeafSystem):
 
     Beyond the paper, with ``descent_s`` > 0 (landing by descent, config
     ``touchdown_clearance_m``): theta = 1 does not land the foot.  The tick
-    it gets there stores ``arrival_t``; from then the landing point stays
-    put (no radius change) while the swing foot comes straight down, and
+    it gets there stores ``arrival_t``; from then the landing radius stays
+    what it is (adaptive stepping changes it no more) while the swing foot comes straight down, and
     the foot lands when ``foot_contact`` reports it on the ground, or
     ``descent_s`` after its arrival (the descent's lowest point) if it
     found no ground.  A contact at theta >= ``contact_touchdown_theta``
@@ -216,7 +216,7 @@ class GaitTransition(LeafSystem):
                 return _LAND
             if self._descent_s > 0.0:
                 if g.arrival_t > 0.0:
-                    return _STAY  # coming down: the landing point stays where it is
+                    return _STAY  # coming down: the landing radius stays what it is
                 if self._progress(g, feet) >= ARRIVED_THETA:
                     return ("arrive", context.get_time())
             if self._adaptive is None:
