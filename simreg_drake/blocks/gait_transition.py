@@ -212,12 +212,13 @@ class GaitTransition(LeafSystem):
         g = self._state(context)
         if g.is_single:
             feet = self.filtered_foot_positions_input.Eval(context).tolist()
-            if self._lands(g, feet, context):
+            theta = self._progress(g, feet)
+            if self._lands(g, theta, feet, context):
                 return _LAND
             if self._descent_s > 0.0:
                 if g.arrival_t > 0.0:
                     return _STAY  # coming down: the landing radius stays what it is
-                if self._progress(g, feet) >= ARRIVED_THETA:
+                if theta >= ARRIVED_THETA:
                     return ("arrive", context.get_time())
             if self._adaptive is None:
                 return _STAY
@@ -249,8 +250,8 @@ class GaitTransition(LeafSystem):
         zx, zy = self.desired_zmp_input.Eval(context).tolist()
         return inside_edges(sole, zx, zy, self._liftoff_tol) and not inside_edges(sole, g.ref_x, g.ref_y)
 
-    def _lands(self, g: GaitState, feet, context) -> bool:
-        theta = self._progress(g, feet)
+    def _lands(self, g: GaitState, theta: float, feet, context) -> bool:
+        """Does the swing under way land this tick?  ``theta``: its progress of eq. (10)."""
         if self._adaptive is not None:
             a = self._adaptive
             if context.get_time() - g.liftoff_t < a.bounds.min_swing_s - 1e-9:

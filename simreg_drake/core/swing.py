@@ -39,7 +39,9 @@ BOX_DESCENT = 0.3
 """``box`` swing profile: last fraction of theta over which it comes down."""
 
 
-def _smoothstep(u: float) -> float:
+def smoothstep(u: float) -> float:
+    """u^2 (3 - 2 u) of u clamped to [0, 1]: 0 to 1 with zero slope at both ends."""
+    u = min(max(u, 0.0), 1.0)
     return u * u * (3.0 - 2.0 * u)
 
 
@@ -55,10 +57,10 @@ def box_swing_height(theta: float, h: float) -> float:
     """
     theta = min(max(theta, 0.0), 1.0)
     if theta < BOX_RISE:
-        return h * _smoothstep(theta / BOX_RISE)
+        return h * smoothstep(theta / BOX_RISE)
     if theta <= 1.0 - BOX_DESCENT:
         return h
-    return h * (1.0 - _smoothstep((theta - 1.0 + BOX_DESCENT) / BOX_DESCENT))
+    return h * (1.0 - smoothstep((theta - 1.0 + BOX_DESCENT) / BOX_DESCENT))
 
 
 ARRIVED_THETA = 1.0 - 1e-9

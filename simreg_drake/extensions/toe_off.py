@@ -37,24 +37,9 @@ import math
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from ..core.gait import GAIT_STATE_SIZE, WALKING, GaitState
-from ..core.swing import swing_progress
+from ..core.swing import smoothstep, swing_progress
+from ..core.toe_off import heel_lift_target, pitched_offset
 from ..errors import ConfigError
-
-
-def _smoothstep(u: float) -> float:
-    u = min(max(u, 0.0), 1.0)
-    return u * u * (3.0 - 2.0 * u)
-
-
-def heel_lift_target(d: float, start_m: float, full_m: float, max_rad: float) -> float:
-    """phi* (rad): 0 while the COM is less than ``start_m`` ahead of the rear footprint, ``max_rad`` from
-    ``full_m``, a smoothstep between."""
-    return max_rad * _smoothstep((d - start_m) / (full_m - start_m))
-
-
-def pitched_offset(phi: float, edge_m: float) -> tuple[float, float]:
-    """(dx, dz) (m) of a sole frame pitched by ``phi`` about the toe edge ``edge_m`` ahead of it, from flat."""
-    return edge_m * (1.0 - math.cos(phi)), edge_m * math.sin(phi)
 
 
 class ToeOff(LeafSystem):
@@ -135,7 +120,7 @@ class ToeOff(LeafSystem):
             # The kicking foot loses its lift-off pitch over the first part of its swing; the pivot is flat.
             feet = self.foot_positions_input.Eval(context).tolist()
             theta = swing_progress(feet[3 * k:3 * k + 2], g.kick0_xy, g.radius)
-            phi[k] = lift[k] * (1.0 - _smoothstep(theta / self._unpitch))
+            phi[k] = lift[k] * (1.0 - smoothstep(theta / self._unpitch))
             phi[1 - k] = 0.0
         else:
             rear_x, _ = g.foot_xy(k)

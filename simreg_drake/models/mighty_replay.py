@@ -21,8 +21,8 @@ from pydrake.systems.rendering import MultibodyPositionToGeometryPose
 
 from ..blocks.ik_observer import IkObserver
 from ..config import WalkConfig
+from ..core.toe_off import pitched_offset
 from ..errors import ConfigError, StandingPoseError
-from ..extensions.toe_off import pitched_offset
 from ..plants import mighty
 from ..plants.pendulum import InvertedPendulumPlant
 from ..sim.diagram import WalkingDiagram, add_port_loggers

@@ -9,7 +9,8 @@ from simreg_drake.blocks.zmp_saturator import ZmpSaturator
 from simreg_drake.core.gait import DOUBLE, SINGLE, WALKING, GaitState, support_region
 from simreg_drake.core.polygon import Sole, point_in_polygon
 from simreg_drake.errors import ConfigError
-from simreg_drake.extensions.toe_off import ToeOff, heel_lift_target, pitched_offset
+from simreg_drake.core.toe_off import pitched_offset
+from simreg_drake.extensions.toe_off import ToeOff
 
 EDGE = 0.0544
 MAX = math.radians(20.0)
@@ -26,32 +27,24 @@ def _double(rear_x=0.0, front_x=0.1):
     return GaitState(DOUBLE, 0.0, front_x, 0.042, rear_x, -0.042, 0, 0, 0, 1, WALKING, front_x + 0.05, 0.042)
 
 
+def _fix(t, ctx, zmp):
+    """The rear (right) foot 0.13 m behind the desired COM in double support, the desired ZMP at ``zmp``."""
+    t.gait_state_input.FixValue(ctx, list(_double()))
+    t.desired_com_input.FixValue(ctx, [0.13, 0.0, 0.26])
+    t.desired_zmp_input.FixValue(ctx, zmp)
+    t.foot_positions_input.FixValue(ctx, [0.1, 0.042, 0.0, 0.0, -0.042, 0.0])
+
+
 def _tick(t, ctx, n=1):
     for _ in range(n):
         ctx.get_mutable_discrete_state().SetFrom(t.EvalUniquePeriodicDiscreteUpdate(ctx))
-
-
-def test_heel_lift_target_and_pitched_offset():
-    """No lift before start_m, the full lift from full_m; a sole pitched about its toe edge rises by e sin(phi)."""
-    assert heel_lift_target(0.05, 0.07, 0.13, MAX) == 0.0
-    assert heel_lift_target(0.14, 0.07, 0.13, MAX) == pytest.approx(MAX)
-    assert heel_lift_target(0.10, 0.07, 0.13, MAX) == pytest.approx(MAX / 2)
-    dx, dz = pitched_offset(MAX, EDGE)
-    assert dz == pytest.approx(EDGE * math.sin(MAX)) and dx == pytest.approx(EDGE * (1 - math.cos(MAX)))
-    # The toe edge stays where it was: flat it is EDGE ahead of the footprint, pitched too.
-    toe_x = dx + EDGE * math.cos(MAX)
-    toe_z = dz - EDGE * math.sin(MAX)
-    assert toe_x == pytest.approx(EDGE) and toe_z == pytest.approx(0.0)
 
 
 def test_the_rear_heel_lifts_in_double_support_and_the_support_is_its_toe_edge():
     """COM 0.13 m ahead of the rear footprint, ZMP on the front sole: the rear sole pitches to 20 deg at the
     rate bound, its target moves about the toe edge, and toe_off flags it; the front sole stays flat."""
     t, ctx = _block()
-    t.gait_state_input.FixValue(ctx, list(_double()))
-    t.desired_com_input.FixValue(ctx, [0.13, 0.0, 0.26])
-    t.desired_zmp_input.FixValue(ctx, [0.09, 0.02])
-    t.foot_positions_input.FixValue(ctx, [0.1, 0.042, 0.0, 0.0, -0.042, 0.0])
+    _fix(t, ctx, [0.09, 0.02])
     _tick(t, ctx, 10)
     assert t.sole_pitch_output.Eval(ctx)[1] == pytest.approx(10 * math.radians(150.0) * 0.001)  # rate-bounded
     _tick(t, ctx, 200)
@@ -66,10 +59,7 @@ def test_the_rear_heel_lifts_in_double_support_and_the_support_is_its_toe_edge()
 def test_no_heel_lift_while_the_zmp_is_behind_the_toe_edge():
     """The desired ZMP still on the rear sole, behind its toe edge: the heel stays down."""
     t, ctx = _block()
-    t.gait_state_input.FixValue(ctx, list(_double()))
-    t.desired_com_input.FixValue(ctx, [0.13, 0.0, 0.26])
-    t.desired_zmp_input.FixValue(ctx, [0.03, -0.02])
-    t.foot_positions_input.FixValue(ctx, [0.1, 0.042, 0.0, 0.0, -0.042, 0.0])
+    _fix(t, ctx, [0.03, -0.02])
     _tick(t, ctx, 50)
     assert list(t.sole_pitch_output.Eval(ctx)) == [0.0, 0.0]
     assert list(t.toe_off_output.Eval(ctx)) == [0.0, 0.0]
@@ -78,10 +68,7 @@ def test_no_heel_lift_while_the_zmp_is_behind_the_toe_edge():
 def test_the_swing_starts_from_the_pitched_sole():
     """At lift-off the kicking foot's target keeps its pitched pose (continuous), then flattens by theta = 0.3."""
     t, ctx = _block()
-    t.gait_state_input.FixValue(ctx, list(_double()))
-    t.desired_com_input.FixValue(ctx, [0.13, 0.0, 0.26])
-    t.desired_zmp_input.FixValue(ctx, [0.09, 0.02])
-    t.foot_positions_input.FixValue(ctx, [0.1, 0.042, 0.0, 0.0, -0.042, 0.0])
+    _fix(t, ctx, [0.09, 0.02])
     _tick(t, ctx, 300)
     before = t.foot_positions_output.Eval(ctx).copy()
     g = _double()._replace(phase=SINGLE, kick0_x=0.0, kick0_y=-0.042, radius=0.2)
