@@ -267,11 +267,16 @@ def command_source(walk_command):
 
 def commanded_config(config: WalkConfig, walk_command, interactive: bool = False) -> WalkConfig:
     """``config`` with ``walk_anywhere.enabled`` when a ``walk_command`` is given or the walk is
-    ``interactive`` (a command source turns walk-anywhere on); ``config`` itself otherwise."""
+    ``interactive`` (a command source turns walk-anywhere on); ``config`` itself otherwise.
+
+    A straight walk turned into a commanded one also lands on contact instead of by descent
+    (``touchdown_clearance_m`` 0, the straight walk's only: the full body's preset lands by descent).
+    """
     if (walk_command is None and not interactive) or config.walk_anywhere.enabled:
         return config
     import dataclasses
-    return dataclasses.replace(config, walk_anywhere=dataclasses.replace(config.walk_anywhere, enabled=True))
+    return dataclasses.replace(config, walk_anywhere=dataclasses.replace(config.walk_anywhere, enabled=True),
+                               touchdown_clearance_m=0.0)
 
 
 def controller_outputs(systems: dict) -> dict:

@@ -5,8 +5,9 @@ considered"); here mighty's MultibodyPlant, with ground contact and
 PD-servoed joints within their stall torques, is the plant, and the
 controller reads back what the plant measures.
 
-Status: standing, and the 20 steps of :func:`mighty_dynamic_walk_config`
-with their stop, work; strides of 0.08 m and more fall (docs/full_body.md).
+Status: it stands, and walks the 20 steps of :func:`mighty_dynamic_walk_config`
+with their stop at every stride up to the flat-foot limit of 0.116 m, and six
+steps up to 0.14 m with a toe-off (docs/full_body.md).
 ``simreg-drake walk --model mighty-dynamic`` runs it.
 
 Loop (every control tick, 1 kHz):
@@ -95,11 +96,11 @@ FLAT_FOOT_STRIDE_M = 0.116
 LONGEST_SCHEDULED_STRIDE_M = 0.14
 #: The schedule's toe-off (deg) past the flat-foot limit: mighty then reaches 0.154 m (0.136 m at 10 deg).
 SCHEDULED_TOE_OFF_DEG = 20.0
-#: The schedule's landing by descent beyond the default stride: the swing foot arrives this high (m)
+#: The preset's landing by descent (up to the flat-foot limit): the swing foot arrives this high (m)
 #: over its landing point ...
-SCHEDULED_TOUCHDOWN_CLEARANCE_M = 0.002
+TOUCHDOWN_CLEARANCE_M = 0.002
 #: ... and comes down from there at this speed (m/s) until the plant reports it on the ground.
-SCHEDULED_TOUCHDOWN_DESCENT_MPS = 0.1
+TOUCHDOWN_DESCENT_MPS = 0.1
 
 
 def stride_schedule(stride_m: float) -> dict:
@@ -107,17 +108,15 @@ def stride_schedule(stride_m: float) -> dict:
 
     Up to :data:`DEFAULT_STRIDE_M`: none (the default walk's).  Beyond it, up to
     :data:`LONGEST_SCHEDULED_STRIDE_M`: ``liftoff_tolerance_m`` 0.01, the first x pole -2.9 (against
-    -3), ``swing_to_landing_point`` (the foot goes straight for its landing point at the swing's
-    bounds, 0.6 m/s and 3 m/s^2, and comes to rest over it), up to the flat-foot limit landing by
-    descent (it arrives :data:`SCHEDULED_TOUCHDOWN_CLEARANCE_M` above its landing point and comes
-    straight down at :data:`SCHEDULED_TOUCHDOWN_DESCENT_MPS` until it touches; past the limit it
-    felled the 0.12 m walk), and the goal offset ``r``, linear in the stride
+    -3), and the goal offset ``r``, linear in the stride
     from the default walk's 0.9 at 0.07 m to 0.6 at the flat-foot limit :data:`FLAT_FOOT_STRIDE_M`
     (a slower walk, the rear foot lifting with the COM nearer to it).  Past the flat-foot limit a
     toe-off of :data:`SCHEDULED_TOE_OFF_DEG` (``toe_off_max_deg``: the rear heel lifts about the toe
     edge in double support, from the desired COM 0.06 m ahead of the rear footprint, fully from
     0.12 m), adaptive stepping's step bound ``max_step_length_m`` at the reach with that toe-off, and
-    ``r`` on, linear to 0.35 at 0.14 m.  ConfigError above the longest stride.
+    ``r`` on, linear to 0.35 at 0.14 m, and the preset's landing by descent off (it felled the 0.12 m
+    walk at its fifth step; the toe-off's walks land on contact).  ConfigError above the longest
+    stride.
     """
     if not (isinstance(stride_m, (int, float)) and not isinstance(stride_m, bool) and math.isfinite(stride_m)
             and 0.0 < stride_m <= LONGEST_SCHEDULED_STRIDE_M + 1e-12):
@@ -125,14 +124,13 @@ def stride_schedule(stride_m: float) -> dict:
                           f"{LONGEST_SCHEDULED_STRIDE_M}] m, got {stride_m!r}")
     if stride_m <= DEFAULT_STRIDE_M:
         return {}
-    fields = {"liftoff_tolerance_m": 0.01, "poles_x": [-2.9, -6.0, -10.0], "swing_to_landing_point": True}
+    fields = {"liftoff_tolerance_m": 0.01, "poles_x": [-2.9, -6.0, -10.0]}
     if stride_m <= FLAT_FOOT_STRIDE_M + 1e-12:
         u = (stride_m - DEFAULT_STRIDE_M) / (FLAT_FOOT_STRIDE_M - DEFAULT_STRIDE_M)
-        return {**fields, "r": 0.9 - 0.3 * u, "touchdown_clearance_m": SCHEDULED_TOUCHDOWN_CLEARANCE_M,
-                "touchdown_descent_mps": SCHEDULED_TOUCHDOWN_DESCENT_MPS}
+        return {**fields, "r": 0.9 - 0.3 * u}
     u = (stride_m - FLAT_FOOT_STRIDE_M) / (LONGEST_SCHEDULED_STRIDE_M - FLAT_FOOT_STRIDE_M)
     return {**fields, "r": 0.6 - 0.25 * u, "toe_off_max_deg": SCHEDULED_TOE_OFF_DEG, "toe_off_start_m": 0.06,
-            "toe_off_full_m": 0.12}
+            "toe_off_full_m": 0.12, "touchdown_clearance_m": 0.0}
 
 
 def mighty_dynamic_walk_config(stride_m: float = DEFAULT_STRIDE_M) -> WalkConfig:
@@ -154,12 +152,15 @@ def mighty_dynamic_walk_config(stride_m: float = DEFAULT_STRIDE_M) -> WalkConfig
       (0.6 m/s, 3 m/s^2: the swinging leg, 22 % of the mass, then shifts
       the ZMP of the whole-body motion by about 1.5 cm, against 7 cm with
       the paper's filter), with the ``box`` height profile (1.5 cm), and is
-      drawn along once it trails the COM by 1 cm.  It crosses the landing
-      circle of eq. (10) as the paper's foot does: brought to rest on it
-      (``land_on_circle``) the foot lands later every step and the pendulum
-      walk itself speeds up until it falls at its seventh step, where this
-      one walks 20 steps and stops (beyond the default stride the schedule's
-      ``swing_to_landing_point`` takes the foot straight to its landing point);
+      drawn along once it trails the COM by 1 cm.  From lift-off it goes
+      straight to its landing point (``swing_to_landing_point``: the
+      crossing of eq. (10)'s circle at eq. (6)'s lateral target) and lands
+      by descent (``touchdown_clearance_m``: it arrives 2 mm above the
+      point and comes straight down at 0.1 m/s until it touches).  Against
+      the foot trailing eq. (6)'s target across the circle, as the paper's
+      does, the 20 steps land within 2.0 mm instead of 3.9 mm, and it
+      recovers from larger pushes in most cells of the push sweep
+      (docs/push_recovery.md);
     * the servos get inverse-dynamics feed-forward (which keeps the soles'
       centres of pressure within what mighty's feet and ankle motors can
       take) and the IP observer compensates the swinging leg's angular
@@ -202,6 +203,8 @@ def mighty_dynamic_walk_config(stride_m: float = DEFAULT_STRIDE_M) -> WalkConfig
         base, steps=20, sole_toe_m=0.04, sole_heel_m=0.035, sole_side_m=0.03,
         max_foot_lag_m=0.01, swing_height_m=0.015, swing_profile="box", foot_max_speed_mps=0.6,
         foot_max_accel_mps2=3.0, land_on_circle=False, observer_bandwidth_radps=1.5, capture_margin_m=-0.02,
+        swing_to_landing_point=True, touchdown_clearance_m=TOUCHDOWN_CLEARANCE_M,
+        touchdown_descent_mps=TOUCHDOWN_DESCENT_MPS,
         full_body=dataclasses.replace(base.full_body, feedforward=True, momentum_compensation=True,
                                       contact_touchdown_theta=0.8, force_difference_gain_m_per_ns=3e-4,
                                       stance_feedback=True),

@@ -230,6 +230,16 @@ def test_commanded_config_is_the_config_without_a_command():
     assert commanded_config(on, WalkCommand.goal(1.0, 0.0)) is on
 
 
+def test_a_commanded_walk_lands_on_contact_not_by_descent():
+    """A command turns the straight walk's landing by descent off (the full body's preset lands by descent)."""
+    from simreg_drake.models.mighty_dynamic import mighty_dynamic_walk_config
+    straight = mighty_dynamic_walk_config()
+    assert straight.touchdown_clearance_m > 0.0
+    on = commanded_config(straight, WalkCommand.goal(0.5, 0.0))
+    assert on.walk_anywhere.enabled and on.touchdown_clearance_m == 0.0 and on.validate() == on
+    assert straight.touchdown_clearance_m > 0.0  # the straight walk's config untouched
+
+
 def test_toe_off_is_wired_between_the_swing_and_the_ik():
     """With toe_off_max_deg the ToeOff block gives the IK's feet and sole pitches and the saturator's toe-edge flags;
     walk-anywhere refuses it (the toe-off lifts the rear heel of a walk along +x)."""
