@@ -167,8 +167,8 @@ def mighty_dynamic_walk_config(stride_m: float = DEFAULT_STRIDE_M) -> WalkConfig
       momentum;
     * the loop closes on the plant's contact and forces as well as on its
       COM: the swinging foot lands when it touches the ground once theta
-      >= 0.8 (it meets the ground some 12 ms before theta = 1, still
-      moving), foot force difference control shares the weight between
+      >= 0.8 (without the descent it met the ground some 12 ms before
+      theta = 1, still moving; with it, after its arrival), foot force difference control shares the weight between
       the soles in double support as the desired ZMP asks (the real ZMP
       lagged the desired one there by 3 - 16 mm on average, speeding the
       COM up), and the swinging
