@@ -59,6 +59,10 @@ class IkObserver(LeafSystem):
       pitch of the soles about their own y axis (positive: toe down, the
       heel lifted), for a sloped ground.  Each sole's target is then
       Rz(yaw) Ry(pitch).  Unconnected: both soles level.
+    * ``sole_roll`` (2, rad, optional; beyond the paper): [left, right]
+      roll of the soles about their own x axis (positive: the left edge
+      up), for a sole on uneven ground.  Each sole's target is then
+      Rz(yaw) Ry(pitch) Rx(roll).  Unconnected: no roll.
 
     Besides those targets every pose keeps the torso upright and both soles
     flat, all facing +x (orientation = identity) or, with ``foot_yaws``,
@@ -131,6 +135,7 @@ class IkObserver(LeafSystem):
         - support (optional)
         - foot_yaws (optional)
         - sole_pitch (optional)
+        - sole_roll (optional)
         output_ports:
         - mighty_positions
         - com_error
@@ -204,13 +209,14 @@ class IkObserver(LeafSystem):
         self._no_yaws = np.zeros(2)
         self._no_pitch = np.zeros(2)
         ik_tick(self._tree_fields, self._tasks_fields, state, com0, np.concatenate([left0, right0]), True, True,
-                self._no_yaws, self._no_pitch)
+                self._no_yaws, self._no_pitch, self._no_pitch)
 
         self.desired_com_input = self.DeclareVectorInputPort("desired_com", 3)
         self.foot_positions_input = self.DeclareVectorInputPort("foot_positions", 6)
         self.support_input = self.DeclareVectorInputPort("support", SUPPORT_SIZE)
         self.foot_yaws_input = self.DeclareVectorInputPort("foot_yaws", 2)
         self.sole_pitch_input = self.DeclareVectorInputPort("sole_pitch", 2)
+        self.sole_roll_input = self.DeclareVectorInputPort("sole_roll", 2)
         # [q, q_prev]: the solution of the last tick and the one before it (with q it extrapolates the warm start).
         self._q_index = self.DeclareDiscreteState(BasicVector(np.concatenate([q0, q0])))
         # [unreachable now (0/1), worst residual of the episode (m), episode start (s)]
@@ -267,7 +273,7 @@ class IkObserver(LeafSystem):
 
     # --------------------------------------------------------------- the solve
     def solve(self, q_start, desired_com, foot_positions, grounded=(True, True), foot_yaws=(0.0, 0.0),
-              sole_pitch=(0.0, 0.0)):
+              sole_pitch=(0.0, 0.0), sole_roll=(0.0, 0.0)):
         """IK from q_start: (q, com error (m), foot error (m), orientation error (rad)).
 
         Pure (:func:`~simreg_drake.core.rate_resolver.ik_solve`).  ``grounded``: which
@@ -278,9 +284,11 @@ class IkObserver(LeafSystem):
         yaws = target_yaws(np.asarray(foot_yaws, dtype=float).reshape(2))
         pitches = np.zeros(3)
         pitches[0:2] = np.asarray(sole_pitch, dtype=float).reshape(2)
+        rolls = np.zeros(3)
+        rolls[0:2] = np.asarray(sole_roll, dtype=float).reshape(2)
         out = ik_solve(self._tree, self._tasks, np.array(q_start, dtype=float),
                        np.asarray(desired_com, dtype=float), np.asarray(foot_positions, dtype=float),
-                       bool(grounded[0]), bool(grounded[1]), yaws, pitches)
+                       bool(grounded[0]), bool(grounded[1]), yaws, pitches, rolls)
         nq = self._nq
         return out[:nq], float(out[nq]), float(out[nq + 1]), float(out[nq + 2])
 
@@ -300,12 +308,17 @@ class IkObserver(LeafSystem):
             return self._no_pitch
         return self.sole_pitch_input.Eval(context)
 
+    def _sole_roll(self, context):
+        if not self.sole_roll_input.HasValue(context):
+            return self._no_pitch
+        return self.sole_roll_input.Eval(context)
+
     def _calc_solution(self, context, value):
         left, right = self._grounded(context)
         value.set_value(ik_tick(
             self._tree_fields, self._tasks_fields, context.get_discrete_state(self._q_index).get_value(),
-            self.desired_com_input.Eval(context),
-            self.foot_positions_input.Eval(context), left, right, self._foot_yaws(context), self._sole_pitch(context)))
+            self.desired_com_input.Eval(context), self.foot_positions_input.Eval(context), left, right,
+            self._foot_yaws(context), self._sole_pitch(context), self._sole_roll(context)))
 
     def warm_start(self, context) -> np.ndarray:
         """The tick's first guess: q + (q - q_prev), the last two solutions extrapolated (within the limits).

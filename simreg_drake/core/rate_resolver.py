@@ -93,12 +93,13 @@ def target_yaws(foot_yaws):
 
 
 @njit(cache=True)
-def task_residual(tree, tasks, q, com_d, feet_d, cos_yaw, sin_yaw, cos_pitch, sin_pitch):
+def task_residual(tree, tasks, q, com_d, feet_d, cos_yaw, sin_yaw, cos_pitch, sin_pitch, cos_roll, sin_roll):
     """Task errors at q: (rows (18), com error (m), foot error (m), orientation error (rad), poses of q).
 
-    ``cos_yaw``, ``sin_yaw``, ``cos_pitch``, ``sin_pitch`` (3): of each
-    frame's target yaw and pitch; the orientation error is the angle-axis
-    vector (world) of R_d R_WF^T with R_d = Rz(yaw) Ry(pitch).
+    ``cos_yaw``, ``sin_yaw``, ``cos_pitch``, ``sin_pitch``, ``cos_roll``,
+    ``sin_roll`` (3): of each frame's target yaw, pitch and roll; the
+    orientation error is the angle-axis vector (world) of R_d R_WF^T with
+    R_d = Rz(yaw) Ry(pitch) Rx(roll).
     """
     R, p, h, o = poses(tree, q)
     com = com_position(tree, R, p)
@@ -113,8 +114,14 @@ def task_residual(tree, tasks, q, com_d, feet_d, cos_yaw, sin_yaw, cos_pitch, si
     for k in range(3):
         R_WF, p_WF = frame_pose(R, p, tasks.frame_body[k], tasks.frame_R[k], tasks.frame_p[k])
         R_err = R_WF.T.copy()
+        c, s = cos_roll[k], sin_roll[k]
+        if s != 0.0 or c != 1.0:  # Rx(roll) R_WF^T first; roll 0: untouched
+            for j in range(3):
+                a, b = R_err[1, j], R_err[2, j]
+                R_err[1, j] = c * a - s * b
+                R_err[2, j] = s * a + c * b
         c, s = cos_pitch[k], sin_pitch[k]
-        if s != 0.0 or c != 1.0:  # Ry(pitch) R_WF^T first; pitch 0: untouched
+        if s != 0.0 or c != 1.0:  # then Ry(pitch); pitch 0: untouched
             for j in range(3):
                 a, b = R_err[0, j], R_err[2, j]
                 R_err[0, j] = c * a + s * b
@@ -263,13 +270,13 @@ def integrate(tree, tasks, q, dv_free):
 
 
 @njit(cache=True)
-def ik_solve(tree, tasks, q_start, com_d, feet_d, left_grounded, right_grounded, yaws, pitches):
+def ik_solve(tree, tasks, q_start, com_d, feet_d, left_grounded, right_grounded, yaws, pitches, rolls):
     """The IK from ``q_start``: [q (nq), com error (m), foot error (m), orientation error (rad)].
 
     ``com_d`` (3, m) and ``feet_d`` (6, m: left x, y, z, right x, y, z) the
     targets, ``yaws`` (3, rad: left sole, right sole, torso, as
-    :func:`target_yaws` gives them) and ``pitches`` (3, rad, the same rows)
-    the orientation targets Rz(yaw) Ry(pitch) (zeros: the paper's identity); a sole that is not grounded while the other is weighs
+    :func:`target_yaws` gives them), ``pitches`` and ``rolls`` (3, rad, the same rows)
+    the orientation targets Rz(yaw) Ry(pitch) Rx(roll) (zeros: the paper's identity); a sole that is not grounded while the other is weighs
     ``swing_weight``.  At most ``max_iterations`` steps, stopping when every
     position error is below ``tolerance_m`` and every orientation error
     below ``tolerance_m / orientation_length_m``, or when a step gains less
@@ -280,7 +287,7 @@ def ik_solve(tree, tasks, q_start, com_d, feet_d, left_grounded, right_grounded,
     out = np.empty(nq + 3)
     q = q_start.copy()
     if not (np.all(np.isfinite(com_d)) and np.all(np.isfinite(feet_d)) and np.all(np.isfinite(yaws))
-            and np.all(np.isfinite(pitches)) and np.all(np.isfinite(q))):
+            and np.all(np.isfinite(pitches)) and np.all(np.isfinite(rolls)) and np.all(np.isfinite(q))):
         out[:nq] = q
         out[nq:] = np.inf
         return out
@@ -293,18 +300,22 @@ def ik_solve(tree, tasks, q_start, com_d, feet_d, left_grounded, right_grounded,
     sin_yaw = np.empty(3)
     cos_pitch = np.empty(3)
     sin_pitch = np.empty(3)
+    cos_roll = np.empty(3)
+    sin_roll = np.empty(3)
     for k in range(3):
         cos_yaw[k] = math.cos(yaws[k])
         sin_yaw[k] = math.sin(yaws[k])
         cos_pitch[k] = math.cos(pitches[k])
         sin_pitch[k] = math.sin(pitches[k])
+        cos_roll[k] = math.cos(rolls[k])
+        sin_roll[k] = math.sin(rolls[k])
     tol = tasks.tolerance_m
     tol_ori = tol / tasks.orientation_length_m
     previous = np.inf
     com_err = foot_err = ori_err = np.inf
     for it in range(tasks.max_iterations + 1):
         e, com_err, foot_err, ori_err, R, p, h, o = task_residual(tree, tasks, q, com_d, feet_d, cos_yaw, sin_yaw,
-                                                                 cos_pitch, sin_pitch)
+                                                                 cos_pitch, sin_pitch, cos_roll, sin_roll)
         if (com_err < tol and foot_err < tol and ori_err < tol_ori) or it == tasks.max_iterations:
             break
         # Stalled on an unreachable target: more iterations this tick gain nothing.
@@ -344,13 +355,13 @@ def warm_start(tasks, q, q_prev):
 
 @njit(cache=True)
 def ik_tick(tree_fields, tasks_fields, q_and_prev, com_d, feet_d, left_grounded, right_grounded, foot_yaws,
-            foot_pitches):
+            foot_pitches, foot_rolls):
     """:func:`ik_solve` from the :func:`warm_start` of the last two solutions ``q_and_prev`` = [q, q_prev]:
     the IK's one call a control tick.
 
     ``foot_yaws`` (2, rad: left, right sole): the targets' yaws are their
     :func:`target_yaws` (zeros: the paper's identity targets); ``foot_pitches``
-    (2, rad: left, right sole) their pitches (the torso's 0).
+    and ``foot_rolls`` (2, rad: left, right sole) their pitches and rolls (the torso's 0).
 
     ``tree_fields`` and ``tasks_fields``: the :class:`~simreg_drake.core.kinematic_tree.KinematicTree`
     and the :class:`IkTasks` as plain tuples (``tuple(tree)``): numba reads a
@@ -363,4 +374,8 @@ def ik_tick(tree_fields, tasks_fields, q_and_prev, com_d, feet_d, left_grounded,
     pitches = np.zeros(3)
     pitches[LEFT_SOLE] = foot_pitches[0]
     pitches[RIGHT_SOLE] = foot_pitches[1]
-    return ik_solve(tree, tasks, start, com_d, feet_d, left_grounded, right_grounded, target_yaws(foot_yaws), pitches)
+    rolls = np.zeros(3)
+    rolls[LEFT_SOLE] = foot_rolls[0]
+    rolls[RIGHT_SOLE] = foot_rolls[1]
+    return ik_solve(tree, tasks, start, com_d, feet_d, left_grounded, right_grounded, target_yaws(foot_yaws), pitches,
+                    rolls)

@@ -91,10 +91,10 @@ def stored_q_prev(ik, ctx):
 
 
 def test_ports(ik):
-    """desired_com (3), foot_positions (6), support, foot_yaws (2), sole_pitch (2) -> mighty_positions (27), errors,
-    residuals (2)."""
+    """desired_com (3), foot_positions (6), support, foot_yaws (2), sole_pitch (2), sole_roll (2) -> mighty_positions
+    (27), errors, residuals (2)."""
     assert ports(ik) == ([("desired_com", 3), ("foot_positions", 6), ("support", SUPPORT_SIZE), ("foot_yaws", 2),
-                          ("sole_pitch", 2)],
+                          ("sole_pitch", 2), ("sole_roll", 2)],
                          [("mighty_positions", 27), ("com_error", 1), ("foot_error", 1), ("residuals", 2)])
     assert ik.plant.num_positions() == 27 and ik.plant.num_velocities() == 26
 

@@ -34,7 +34,7 @@ def test_reachable_target_converges(ik):
     com = np.array([0.01, 0.0, 0.26])
     feet = _feet(0.03, 0.01)
     tree, tasks = ik._tree, ik._tasks._replace(max_iterations=20)
-    out = ik_solve(tree, tasks, q0, com, feet, False, True, NO_YAWS, NO_PITCH)
+    out = ik_solve(tree, tasks, q0, com, feet, False, True, NO_YAWS, NO_PITCH, NO_PITCH)
     q = out[:tree.nq]
     assert max(out[tree.nq:tree.nq + 2]) < 1e-6
     c, left, right = ik.forward_kinematics(q)
@@ -49,7 +49,7 @@ def test_unreachable_target_stays_within_limits(ik):
     """A sole 0.4 m ahead: a finite pose within the joint limits, its residual reported (centimetres)."""
     tree, tasks = ik._tree, ik._tasks._replace(max_iterations=30)
     out = ik_solve(tree, tasks, ik.initial_positions(), np.array([0.0, 0.0, 0.26]), _feet(0.4), True, True,
-                   NO_YAWS, NO_PITCH)
+                   NO_YAWS, NO_PITCH, NO_PITCH)
     q = out[:tree.nq]
     assert np.all(np.isfinite(out))
     assert out[tree.nq + 1] > 0.05
@@ -60,7 +60,8 @@ def test_unreachable_target_stays_within_limits(ik):
 def test_non_finite_targets_hold_q(ik):
     """A NaN target: the start pose back, infinite errors."""
     q0 = ik.initial_positions()
-    out = ik_solve(ik._tree, ik._tasks, q0, np.array([math.nan, 0.0, 0.26]), _feet(), True, True, NO_YAWS, NO_PITCH)
+    out = ik_solve(ik._tree, ik._tasks, q0, np.array([math.nan, 0.0, 0.26]), _feet(), True, True, NO_YAWS, NO_PITCH,
+                   NO_PITCH)
     np.testing.assert_array_equal(out[:q0.size], q0)
     assert np.all(np.isinf(out[q0.size:]))
 
@@ -78,8 +79,8 @@ def test_tick_is_the_warm_started_solve(ik):
     np.testing.assert_array_equal(start, expected)
     com, feet = np.array([0.0, 0.0, 0.26]), _feet(0.01)
     np.testing.assert_array_equal(ik_tick(tuple(ik._tree), tuple(ik._tasks), np.concatenate([q1, q0]), com, feet,
-                                          True, True, np.zeros(2), np.zeros(2)),
-                                  ik_solve(ik._tree, ik._tasks, start, com, feet, True, True, NO_YAWS, NO_PITCH))
+                                          True, True, np.zeros(2), np.zeros(2), np.zeros(2)),
+                                  ik_solve(ik._tree, ik._tasks, start, com, feet, True, True, NO_YAWS, NO_PITCH, NO_PITCH))
 
 
 def test_target_yaws_are_the_soles_and_their_circular_mean():
@@ -101,7 +102,8 @@ def test_yaw_targets_are_reached(ik):
     feet = np.array([-s * 0.042, c * 0.042, 0.0, s * 0.042, -c * 0.042, 0.0])
     com = np.array([0.0, 0.0, 0.26])
     tree, tasks = ik._tree, ik._tasks._replace(max_iterations=30, tolerance_m=1e-9)
-    out = ik_solve(tree, tasks, ik.initial_positions(), com, feet, True, True, np.array([0.3, 0.1, 0.2]), NO_PITCH)
+    out = ik_solve(tree, tasks, ik.initial_positions(), com, feet, True, True, np.array([0.3, 0.1, 0.2]), NO_PITCH,
+                   NO_PITCH)
     q = out[:tree.nq]
     assert max(out[tree.nq:tree.nq + 2]) < 1e-6 and out[tree.nq + 2] < 1e-6
     plant, ctx = ik.plant, ik.plant.CreateDefaultContext()
@@ -120,7 +122,7 @@ def test_non_finite_yaw_holds_q(ik):
     """A NaN yaw target: the start pose back, infinite errors (as any non-finite target)."""
     q0 = ik.initial_positions()
     out = ik_solve(ik._tree, ik._tasks, q0, np.array([0.0, 0.0, 0.26]), _feet(), True, True,
-                   np.array([math.nan, 0.0, 0.0]), NO_PITCH)
+                   np.array([math.nan, 0.0, 0.0]), NO_PITCH, NO_PITCH)
     np.testing.assert_array_equal(out[:q0.size], q0)
     assert np.all(np.isinf(out[q0.size:]))
 
@@ -131,5 +133,6 @@ def test_tick_turns_the_foot_yaws_into_target_yaws(ik):
     com, feet, foot_yaws = np.array([0.0, 0.0, 0.26]), _feet(), np.array([0.05, -0.03])
     np.testing.assert_array_equal(
         ik_tick(tuple(ik._tree), tuple(ik._tasks), np.concatenate([q0, q0]), com, feet, True, True, foot_yaws,
-                np.zeros(2)),
-        ik_solve(ik._tree, ik._tasks, warm_start(ik._tasks, q0, q0), com, feet, True, True, target_yaws(foot_yaws), NO_PITCH))
+                np.zeros(2), np.zeros(2)),
+        ik_solve(ik._tree, ik._tasks, warm_start(ik._tasks, q0, q0), com, feet, True, True, target_yaws(foot_yaws), NO_PITCH,
+                 NO_PITCH))
