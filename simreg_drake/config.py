@@ -95,6 +95,19 @@ class FullBodyConfig:
     """Time constant (s) of the low-pass on the measured normal forces it
     feeds back (unfiltered, standing rang at 50 Hz)."""
 
+    foot_damping_nms_per_rad: float = 0.0
+    """Beyond the paper: foot damping control (``foot_damping``): each
+    grounded sole's pitch and roll targets turn at its ankle-torque error
+    (the measured centre of pressure against the desired ZMP's nearest
+    point of the sole, times its normal force) over this damping (N m
+    s/rad), so a sole on uneven ground presses where the desired ZMP asks
+    (pitch in single support only); 0 disables.  For uneven ground: 10
+    (docs/full_body.md)."""
+    foot_damping_leak_s: float = 1.0
+    """Time constant (s) with which the damping's angles return to level."""
+    foot_damping_limit_deg: float = 8.0
+    """The damping's angles stay within this (deg) of level."""
+
     # --- the realistic plant (docs/full_body.md, "The realistic plant"): each off by default; its
     # documented "realistic" value is what :func:`realistic` sets ---
     joint_damping_nms_per_rad: float = 0.0
@@ -185,6 +198,14 @@ class FullBodyConfig:
         if not _finite(v) or v < 0:
             raise ConfigError(f"full_body.force_difference_gain_m_per_ns: must be >= 0 m/(N s) (0 disables), got {v}")
         _positive(self, "full_body.force_difference_leak_s", self.force_difference_leak_s)
+        v = self.foot_damping_nms_per_rad
+        if not _finite(v) or v < 0:
+            raise ConfigError(f"full_body.foot_damping_nms_per_rad: must be >= 0 N m s/rad (0 disables), got {v}")
+        _positive(self, "full_body.foot_damping_leak_s", self.foot_damping_leak_s)
+        v = self.foot_damping_limit_deg
+        if not _finite(v) or not 0.0 < v <= 30.0:
+            raise ConfigError(f"full_body.foot_damping_limit_deg: must be in (0, 30] deg, got {v}")
+
         _positive(self, "full_body.force_difference_filter_s", self.force_difference_filter_s)
         v = self.contact_touchdown_theta
         if not _finite(v) or not 0.0 < v <= 1.0:

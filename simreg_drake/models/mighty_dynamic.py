@@ -35,7 +35,11 @@ Loop (every control tick, 1 kHz):
   targets so the weight splits in double support as the desired ZMP asks,
   and ``stance_feedback`` (with ``full_body.stance_feedback``) corrects
   the swinging sole's target by the stance sole's measured offset, both
-  between the controller's foot positions and the IK.
+  between the controller's foot positions and the IK; with
+  ``full_body.foot_damping_nms_per_rad``, ``foot_damping``
+  (:class:`~simreg_drake.extensions.foot_damping.FootDampingControl`, on
+  the feet's wrenches: ``foot_wrench_sensor``'s exact ones, or the
+  sensors' measured ones) turns the IK's sole pitch and roll.
 
 The plant: :func:`~simreg_drake.plants.full_body.add_mighty_dynamic_plant`.
 """
@@ -56,6 +60,7 @@ from ..config import WalkConfig
 from ..errors import ConfigError
 from ..extensions.com_filter import ComKalmanFilter
 from ..extensions.feedforward import InverseDynamicsFeedForward
+from ..extensions.foot_damping import FootDampingControl
 from ..extensions.foot_force_control import FootForceDifferenceControl
 from ..extensions.stance_feedback import StanceFootFeedback
 from ..extensions.state_estimation import KinematicStateEstimator
@@ -67,7 +72,7 @@ from ..plants.full_body import add_mighty_dynamic_plant
 from ..plants.ground import Terrain
 from ..plants.model_errors import apply_inertias, perturbed_inertias
 from ..plants.push import PushSpatialForce
-from ..plants.sensors import add_sensors
+from ..plants.sensors import FootWrenchSensor, add_sensors
 from ..sim.diagram import WalkingDiagram, add_port_loggers
 from ..sim.results import FullBodyResult, WalkResult
 from ..sim.run import simulate_walking
@@ -273,7 +278,8 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
     ``scene_graph``, ``com_estimator``, ``contact_zmp``, the controller
     blocks of :func:`~simreg_drake.models.controller.add_walking_controller`,
     ``ik_observer``, ``joint_targets``, ``joint_state_targets``, and as
-    configured ``feedforward``, ``stance_feedback``, ``foot_force_control``;
+    configured ``feedforward``, ``stance_feedback``, ``foot_force_control``, ``foot_damping``
+    (and ``foot_wrench_sensor`` for it without the sensors);
     with a Meshcat also ``meshcat_visualizer``, ``contact_visualizer`` (contact
     forces as arrows), ``markers`` and ``push_arrow`` (the push force, an
     arrow at the pushed point).  Loggers as in the pendulum diagram
@@ -319,10 +325,11 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
                 "foot_normal_forces": sensor.foot_normal_forces_output, "foot_contact": sensor.foot_contact_output}
     sensing = {}
     if fb.sensors:
-        sensing = _add_sensing(builder, config, plant, instance, feet_bodies)
+        sensing, wrench_port = _add_sensing(builder, config, plant, instance, feet_bodies)
         kin, com_filter = sensing["state_estimator"], sensing["com_filter"]
         measured = {"com_state": com_filter.com_state_output, "sole_positions": kin.sole_positions_output,
-                    "foot_normal_forces": kin.foot_normal_forces_output, "foot_contact": kin.foot_contact_output}
+                    "foot_normal_forces": kin.foot_normal_forces_output, "foot_contact": kin.foot_contact_output,
+                    "foot_wrenches": wrench_port}
 
     feedforward = None
     if fb.feedforward:  # beyond the paper (config full_body.feedforward)
@@ -355,16 +362,37 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
     systems["ik_observer"] = ik
     com_port, feet_port = roles["desired_com"], roles["foot_positions"]
     terrain = Terrain.from_config(fb)
+    pitch_port = roles["sole_pitch"]  # the IK's sole pitch (the toe-off's, the slope's), if any
     if terrain.slope_deg != 0.0:  # beyond the paper: the targets on the sloped plane (extensions/terrain.py)
         slope = systems["slope_targets"] = builder.AddNamedSystem("slope_targets", SlopeTargets(terrain.slope_rad))
         builder.Connect(com_port, slope.desired_com_input)
         builder.Connect(feet_port, slope.foot_positions_input)
         if roles["sole_pitch"] is not None:
             builder.Connect(roles["sole_pitch"], slope.sole_pitch_input)
-        builder.Connect(slope.sole_pitch_output, ik.sole_pitch_input)
         com_port, feet_port = slope.desired_com_output, slope.foot_positions_output
-    elif roles["sole_pitch"] is not None:  # beyond the paper: the toe-off's pitched rear sole
-        builder.Connect(roles["sole_pitch"], ik.sole_pitch_input)
+        pitch_port = slope.sole_pitch_output
+    if fb.foot_damping_nms_per_rad > 0.0:  # beyond the paper (config full_body.foot_damping_nms_per_rad)
+        damping = systems["foot_damping"] = builder.AddNamedSystem("foot_damping", FootDampingControl(
+            config.control_period_s, fb.foot_damping_nms_per_rad, fb.foot_damping_leak_s,
+            math.radians(fb.foot_damping_limit_deg), toe_m=config.sole_toe_m, heel_m=config.sole_heel_m,
+            side_m=config.sole_side_m))
+        wrenches = measured.get("foot_wrenches")
+        if wrenches is None:  # the feet's exact wrenches (with full_body.sensors, the measured ones)
+            exact = systems["foot_wrench_sensor"] = builder.AddNamedSystem("foot_wrench_sensor", FootWrenchSensor(
+                plant, instance, feet_bodies["left"], feet_bodies["right"],
+                [plant.GetFrameByName(mighty.SOLE_FRAMES[side], instance) for side in ("left", "right")]))
+            builder.Connect(plant.get_contact_results_output_port(), exact.contact_results_input)
+            builder.Connect(plant.get_state_output_port(instance), exact.plant_state_input)
+            wrenches = exact.foot_wrenches_output
+        builder.Connect(wrenches, damping.foot_wrenches_input)
+        builder.Connect(systems["zmp_saturator"].desired_zmp_output, damping.desired_zmp_input)
+        builder.Connect(roles["support"], damping.support_input)
+        if pitch_port is not None:
+            builder.Connect(pitch_port, damping.sole_pitch_input)
+        builder.Connect(damping.sole_pitch_output, ik.sole_pitch_input)
+        builder.Connect(damping.sole_roll_output, ik.sole_roll_input)
+    elif pitch_port is not None:  # the slope's soles, or the toe-off's pitched rear sole
+        builder.Connect(pitch_port, ik.sole_pitch_input)
     builder.Connect(com_port, ik.desired_com_input)
     # Beyond the paper, between the controller's feet and the IK: the stance correction, then the
     # force difference (each only if configured).
@@ -457,8 +485,9 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
 COM_FILTER_ACCELERATION_NOISE_MPS2 = 2.0
 
 
-def _add_sensing(builder, config: WalkConfig, plant, instance, feet_bodies) -> dict:
-    """mighty's sensors (plants/sensors.py), the state estimator and the COM filter (full_body.sensors)."""
+def _add_sensing(builder, config: WalkConfig, plant, instance, feet_bodies) -> tuple:
+    """mighty's sensors (plants/sensors.py), the state estimator and the COM filter (full_body.sensors):
+    (the systems by name, the feet's measured wrench port)."""
     fb = config.full_body
     soles = [plant.GetFrameByName(mighty.SOLE_FRAMES[side], instance) for side in ("left", "right")]
     weight = config.mass_kg * config.gravity_mps2
@@ -486,7 +515,7 @@ def _add_sensing(builder, config: WalkConfig, plant, instance, feet_bodies) -> d
         initial_com_m=config.initial_com_m))
     builder.Connect(kin.com_position_output, com_filter.com_position_input)
     builder.Connect(kin.measured_zmp_output, com_filter.measured_zmp_input)
-    return systems
+    return systems, wrench
 
 
 def pitched_standing_pose(ik, config: WalkConfig, pitch_rad: float, iterations: int = 200) -> np.ndarray:

@@ -201,3 +201,23 @@ def test_landing_by_descent_touches_down_without_sliding_on_friction_half():
     assert g.steps_done == 6 and g.stage == SETTLED and len(touchdowns) == 6
     assert all(arrival > 0.0 for arrival, _ in touchdowns)
     assert max(speed for _, speed in touchdowns) < 0.08, touchdowns
+
+
+@pytest.mark.slow
+def test_foot_damping_walks_over_the_tiles_that_fell_the_walk():
+    """On +-1 mm tiles (ground seed 2) the 0.1 m walk falls after its fifth step; with foot damping control
+    (``foot_damping_nms_per_rad`` 10) the same walk takes its eight steps, lands within 1 cm and comes to rest."""
+    base = mighty_dynamic_walk_config(0.1)
+
+    def walk(damping):
+        fb = dataclasses.replace(base.full_body, ground_bump_height_m=0.001, ground_seed=2,
+                                 foot_damping_nms_per_rad=damping)
+        return _run(dataclasses.replace(base, steps=8, full_body=fb).validate(), 10.0)
+
+    without = walk(0.0)
+    assert without.fell and without.summary()["steps"] < 8
+    r = walk(10.0)
+    s = r.summary()
+    assert not s["fell"], s["fall_reason"]
+    assert s["steps"] == 8 and max(r.landing_errors_m) < 0.01
+    assert s["final_com_speed"] < 0.05  # came to rest

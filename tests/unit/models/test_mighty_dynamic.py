@@ -119,3 +119,21 @@ def test_refusals():
         build_mighty_dynamic_diagram(c, controller="lqr")
     with pytest.raises(ConfigError, match="^stride_m"):
         build_mighty_dynamic_diagram(dataclasses.replace(c, stride_m=0.3))
+
+
+@pytest.mark.parametrize("sensors", [False, True])
+def test_foot_damping_drives_the_iks_sole_orientation(sensors):
+    """With full_body.foot_damping_nms_per_rad the damping feeds the IK's sole pitch and roll, from the feet's
+    exact wrenches (a sensor of its own) or, with the sensors, from their measured (delayed, noisy) ones."""
+    c = mighty_dynamic_walk_config()
+    c = dataclasses.replace(c, full_body=dataclasses.replace(c.full_body, foot_damping_nms_per_rad=10.0,
+                                                             sensors=sensors, sensor_latency_s=0.002 if sensors else 0.0)).validate()
+    walking = build_mighty_dynamic_diagram(c, with_loggers=False)
+    damping, ik = walking.system("foot_damping"), walking.system("ik_observer")
+    ctx = walking.diagram.CreateDefaultContext()
+    walking.initialize(ctx)
+    ik_ctx = ik.GetMyContextFromRoot(ctx)
+    assert ik.sole_roll_input.HasValue(ik_ctx) and ik.sole_pitch_input.HasValue(ik_ctx)
+    np.testing.assert_array_equal(ik.sole_roll_input.Eval(ik_ctx), [0.0, 0.0])
+    source = walking.diagram.connection_map()[(damping, damping.foot_wrenches_input.get_index())][0]
+    assert source.get_name() == ("wrench_latency" if sensors else "foot_wrench_sensor")
