@@ -1,14 +1,16 @@
 """The full body on the realistic plant: each effect alone on the walk, and standing with all of them.
 
     python -m simreg_drake.experiments.realistic_plant [--effects NAME ...] [--stride S] [--steps N]
-        [--duration T] [--stand-s T] [--no-stand] [--json FILE]
+        [--config FILE] [--duration T] [--stand-s T] [--no-stand] [--json FILE]
 
 For each effect of :data:`~simreg_drake.config.REALISTIC_EFFECTS` alone at its
 documented level (and besides: ``slope_down``, the slope at -3 deg;
 ``sensors``, the sensors and the state estimator with no noise and no
 latency, the estimator's own share of the sensing effects), the
 walk of :func:`~simreg_drake.models.mighty_dynamic.mighty_dynamic_walk_config`
-(at ``--stride``: that stride's preset, as ``walk --stride`` runs it):
+(at ``--stride``: that stride's preset, as ``walk --stride`` runs it; with
+``--config``, that preset with the file's fields, e.g. the controller's
+``full_body.foot_damping_nms_per_rad``):
 whether it fell (and when), the steps taken, the largest landing error,
 the measured - desired ZMP (RMS, max), the lowest torso height as a
 fraction of standing and the real-time factor.
@@ -24,7 +26,7 @@ import math
 import sys
 import time
 
-from ..config import REALISTIC_EFFECTS, WalkConfig, realistic
+from ..config import REALISTIC_EFFECTS, WalkConfig, load_config, realistic
 from ..errors import ConfigError
 from ..sim.outputs import write_summary_json
 from .full_body_walks import figures_line, walk_figures
@@ -63,6 +65,8 @@ def main(argv=None) -> int:
                         "none: the nominal plant)")
     p.add_argument("--stride", type=float, default=None, help="stride (m; default the model's)")
     p.add_argument("--steps", type=int, default=None, help="steps (default the model's, 20)")
+    p.add_argument("--config", metavar="FILE", default=None,
+                   help="a YAML file of fields to change in the stride's preset before each effect is set")
     p.add_argument("--duration", type=float, default=15.0, help="simulated time of each walk (s, default 15)")
     p.add_argument("--stand-s", type=float, default=10.0, help="standing time with every effect (s, default 10)")
     p.add_argument("--no-stand", action="store_true", help="skip the standing run")
@@ -71,6 +75,8 @@ def main(argv=None) -> int:
     try:
         # The stride's own preset (its gait schedule), as walk --stride gives it.
         base = mighty_dynamic_walk_config() if args.stride is None else mighty_dynamic_walk_config(args.stride)
+        if args.config is not None:
+            base = load_config(args.config, defaults=base)
         if args.steps is not None:
             base = base.with_overrides(steps=args.steps)
         configs = {e: effect_config(base, e) for e in (args.effects or EFFECTS)}

@@ -38,3 +38,20 @@ def test_unknown_effect_is_refused(base, capsys):
         effect_config(base, "wind")
     assert main(["--effects", "wind", "--no-stand"]) == 2
     assert "--effects" in capsys.readouterr().err
+
+
+def test_config_file_changes_the_preset_before_the_effects(tmp_path, capsys, monkeypatch):
+    """--config FILE: each effect's walk starts from the stride's preset with FILE's fields; a bad file exits 2."""
+    import simreg_drake.experiments.realistic_plant as rp
+    seen = []
+    monkeypatch.setattr(rp, "walk_figures", lambda cfg, duration: seen.append(cfg) or {})
+    monkeypatch.setattr(rp, "figures_line", lambda m: "")
+    f = tmp_path / "damping.yaml"
+    f.write_text("full_body:\n  foot_damping_nms_per_rad: 10.0\n")
+    assert main(["--config", str(f), "--stride", "0.1", "--effects", "bumps", "--no-stand"]) == 0
+    (cfg,) = seen
+    assert cfg.full_body.foot_damping_nms_per_rad == 10.0 and cfg.full_body.ground_bump_height_m == 0.003
+    assert cfg.stride_m == 0.1 and cfg.r == mighty_dynamic_walk_config(0.1).r
+    f.write_text("full_body:\n  foot_damping_nms_per_rad: -1.0\n")
+    assert main(["--config", str(f), "--no-stand"]) == 2
+    assert "foot_damping_nms_per_rad" in capsys.readouterr().err
