@@ -198,6 +198,7 @@ class FullBodyConfig:
         if not _finite(v) or v < 0:
             raise ConfigError(f"full_body.force_difference_gain_m_per_ns: must be >= 0 m/(N s) (0 disables), got {v}")
         _positive(self, "full_body.force_difference_leak_s", self.force_difference_leak_s)
+        _positive(self, "full_body.force_difference_filter_s", self.force_difference_filter_s)
         v = self.foot_damping_nms_per_rad
         if not _finite(v) or v < 0:
             raise ConfigError(f"full_body.foot_damping_nms_per_rad: must be >= 0 N m s/rad (0 disables), got {v}")
@@ -205,8 +206,6 @@ class FullBodyConfig:
         v = self.foot_damping_limit_deg
         if not _finite(v) or not 0.0 < v <= 30.0:
             raise ConfigError(f"full_body.foot_damping_limit_deg: must be in (0, 30] deg, got {v}")
-
-        _positive(self, "full_body.force_difference_filter_s", self.force_difference_filter_s)
         v = self.contact_touchdown_theta
         if not _finite(v) or not 0.0 < v <= 1.0:
             raise ConfigError(f"full_body.contact_touchdown_theta: must be in (0, 1], got {v}")

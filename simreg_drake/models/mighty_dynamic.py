@@ -377,7 +377,7 @@ def build_mighty_dynamic_diagram(config: WalkConfig, meshcat: Meshcat | None = N
             math.radians(fb.foot_damping_limit_deg), toe_m=config.sole_toe_m, heel_m=config.sole_heel_m,
             side_m=config.sole_side_m))
         wrenches = measured.get("foot_wrenches")
-        if wrenches is None:  # the feet's exact wrenches (with full_body.sensors, the measured ones)
+        if wrenches is None:  # without the sensors: the feet's exact wrenches, from a sensor of its own
             exact = systems["foot_wrench_sensor"] = builder.AddNamedSystem("foot_wrench_sensor", FootWrenchSensor(
                 plant, instance, feet_bodies["left"], feet_bodies["right"],
                 [plant.GetFrameByName(mighty.SOLE_FRAMES[side], instance) for side in ("left", "right")]))
