@@ -207,9 +207,9 @@ class IkObserver(LeafSystem):
         # (never written) like the input ports' arrays, so connected or not the tick runs the one compiled
         # specialization.
         self._no_yaws = np.zeros(2)
-        self._no_pitch = np.zeros(2)
+        self._level = np.zeros(2)  # the soles' pitch or roll while that input is unconnected
         ik_tick(self._tree_fields, self._tasks_fields, state, com0, np.concatenate([left0, right0]), True, True,
-                self._no_yaws, self._no_pitch, self._no_pitch)
+                self._no_yaws, self._level, self._level)
 
         self.desired_com_input = self.DeclareVectorInputPort("desired_com", 3)
         self.foot_positions_input = self.DeclareVectorInputPort("foot_positions", 6)
@@ -305,12 +305,12 @@ class IkObserver(LeafSystem):
 
     def _sole_pitch(self, context):
         if not self.sole_pitch_input.HasValue(context):
-            return self._no_pitch
+            return self._level
         return self.sole_pitch_input.Eval(context)
 
     def _sole_roll(self, context):
         if not self.sole_roll_input.HasValue(context):
-            return self._no_pitch
+            return self._level
         return self.sole_roll_input.Eval(context)
 
     def _calc_solution(self, context, value):

@@ -11,7 +11,7 @@ left, on the sole's bottom face; pitch positive toe down, roll positive
 left edge up (the IK observer's ``sole_pitch``, ``sole_roll``).
 """
 
-import math
+from .heading import to_heading
 
 
 def desired_sole_cop(zmp_x: float, zmp_y: float, foot_x: float, foot_y: float, yaw: float,
@@ -21,9 +21,7 @@ def desired_sole_cop(zmp_x: float, zmp_y: float, foot_x: float, foot_y: float, y
     World (zmp, foot: m; yaw: rad); the rectangle reaches ``toe_m`` ahead,
     ``heel_m`` behind and ``side_m`` to each side of the foot point.
     """
-    c, s = math.cos(yaw), math.sin(yaw)
-    dx, dy = zmp_x - foot_x, zmp_y - foot_y
-    u, w = c * dx + s * dy, -s * dx + c * dy
+    u, w = to_heading((foot_x, foot_y, yaw), zmp_x, zmp_y)
     return min(max(u, -heel_m), toe_m), min(max(w, -side_m), side_m)
 
 
